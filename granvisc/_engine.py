@@ -21,8 +21,12 @@ from ._generated import pairs as _pairs
 _KERNEL_FILE = Path(__file__).with_name("_kernel.py")
 _loaded = {}
 
-#: below this many points the plain-Python engine is used by ``engine="auto"``
+#: below this many binary points the plain-Python engine is used by ``engine="auto"``
 AUTO_NUMBA_MIN_POINTS = 64
+#: ``engine="auto"`` compiles (Numba) when points x s^3 reaches this (64 binary points).  The
+#: python engine's cost per point grows like s^3 (a residual is O(s^2) pair terms; the
+#: Newton Jacobian takes s of them), so a single 100-species point (1e6) is far above it.
+AUTO_NUMBA_MIN_COST = AUTO_NUMBA_MIN_POINTS * 2**3
 
 
 def _identity_jit(fn=None, **_options):
@@ -99,11 +103,12 @@ def kernel(engine: str):
     return _loaded[engine]
 
 
-def choose(engine: str, npoints: int) -> str:
+def choose(engine: str, npoints: int, species: int = 2) -> str:
+    """The engine that runs ``npoints`` points of ``species`` species: by cost, see :data:`AUTO_NUMBA_MIN_COST`."""
     if engine == "auto":
         if os.environ.get("GRANVISC_ENGINE") in ("python", "numba"):
             return os.environ["GRANVISC_ENGINE"]
-        return "numba" if npoints >= AUTO_NUMBA_MIN_POINTS else "python"
+        return "numba" if npoints * max(int(species), 1) ** 3 >= AUTO_NUMBA_MIN_COST else "python"
     if engine not in ("python", "numba"):
         raise ValueError(f"engine must be 'auto', 'python' or 'numba'; got {engine!r}")
     return engine

@@ -141,7 +141,9 @@ def _sweep_base(a, spec):
 def cmd_sweep(a) -> int:
     from pathlib import Path
 
+    from . import runner
     from .sweep import SpecError, load_spec, theory_sweep, write_table
+    from .validate import strict_bool
 
     spec = load_spec(a.spec) if a.spec else {}
     if spec.get("points"):
@@ -160,13 +162,19 @@ def cmd_sweep(a) -> int:
     if unknown:
         raise SpecError(f"unknown [theory] entries {sorted(unknown)}; allowed: thermostat, cumulants, chunk")
     thermostat = a.thermostat or th.get("thermostat", "driven")
-    cumulants = (not a.no_cumulants) and bool(th.get("cumulants", True))
+    cumulants = (not a.no_cumulants) and strict_bool(th.get("cumulants", True), "[theory] cumulants")
     from .sweep import DEFAULT_CHUNK
 
     chunk = a.chunk if a.chunk is not None else th.get("chunk", DEFAULT_CHUNK)
     run = spec.get("run", {})
     out = Path(a.out or spec.get("out", "sweep.csv"))
     results = Path(a.results or run.get("results", str(out) + ".parts"))
+    # every output checked before any work (a bad path is one line, not a traceback after the sweep)
+    runner.check_output_file(out, "--out")
+    runner.check_output_file(out.with_suffix(".parquet"), "--out (its .parquet)")
+    runner.check_output_dir(results, "--results")
+    if runner.output_target(out).resolve() == (results.resolve() if results.exists() else results.absolute()):
+        raise runner.OutputError(f"--out {out} and --results {results} are the same path")
     base = _sweep_base(a, spec)
     table, stats = theory_sweep(
         base, grid, thermostat=thermostat, cumulants=cumulants, chunk=chunk, results_dir=results,
@@ -177,9 +185,7 @@ def cmd_sweep(a) -> int:
     )
     files = write_table(table, out)
     if not a.keep_results:
-        import shutil
-
-        shutil.rmtree(results, ignore_errors=True)
+        runner.ResultStore(results).discard(stats.keys)  # only this sweep's block files; never anything else
     ok = int(np.sum(table["status"] & _st.FATAL == 0))
     print(f"wrote {len(table['status'])} points ({ok} with a physical solution) to "
           + " and ".join(str(f) for f in files)
@@ -237,17 +243,46 @@ def main(argv=None) -> int:
     a = parser.parse_args(argv)
     if a.command is None:
         a = parser.parse_args(["viscosity"])
+    from .runner import Interrupted
+
     try:
-        return a.func(a)
+        code = a.func(a)
+        sys.stdout.flush()  # a full or closed stdout fails here, inside the handlers below
+        return code
     except _st.NoPhysicalSolution as e:
         print(f"granvisc: no physical solution: {e}", file=sys.stderr)
         return 3
     except ValueError as e:
         print(f"granvisc: error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as e:  # Ctrl-C, or SIGTERM during a sweep (runner.Interrupted)
+        import signal
+
+        term = isinstance(e, Interrupted) and e.signum == signal.SIGTERM
+        what = "terminated (SIGTERM)" if term else "interrupted"
+        hint = ("; finished blocks are kept in the results folder: rerun the same command to resume"
+                if a.command == "sweep" else "")
+        print(f"granvisc: {what}{hint}", file=sys.stderr)
+        return 143 if term else 130
     except BrokenPipeError:  # e.g. `granvisc ... | head`
-        sys.stderr.close()
+        _quiet_stdout()
         return 0
+    except OSError as e:  # e.g. stdout on a full disk: one line, not a traceback
+        _quiet_stdout()
+        print(f"granvisc: error: {e.strerror or e}" + (f": {e.filename}" if e.filename else ""), file=sys.stderr)
+        return 2
+
+
+def _quiet_stdout():
+    """Point stdout at /dev/null, so that the interpreter's final flush of a broken stdout stays silent."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

@@ -20,7 +20,9 @@ pair that sets the unit is ``reference`` (default: the first two species).
 
 from __future__ import annotations
 
+import numbers
 import warnings
+
 import numpy as np
 
 from . import contact as _contact
@@ -42,30 +44,50 @@ class GranviscWarning(UserWarning):
     """Warnings about inputs that are accepted but outside the tested range."""
 
 
+def _short(value, limit=80):
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _as_float_array(value, name):
+    """``value`` as a new float array (a copy: later changes to the caller's array do not reach the mixture).
+
+    Only real numbers: strings, bytes, bools, complex numbers, None and ragged nested
+    lists are refused (numpy would turn "0.2" into 0.2 and True into 1.0).
+    """
+    if isinstance(value, (str, bytes, bool, np.bool_)) or value is None:
+        raise ValueError(f"{name} must be a number or an array of numbers; got {_short(value)}")
     try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a number or an array of numbers; got {value!r}") from None
+        raw = np.asarray(value)
+    except ValueError:  # ragged nesting
+        raw = None
+    if raw is None or raw.dtype == object and raw.ndim > 0 and any(
+            isinstance(v, (list, tuple, np.ndarray)) for v in raw.reshape(-1)):
+        raise ValueError(f"{name} is a ragged nested list; give an array of one shape (species on the last axis)")
+    if raw.dtype.kind == "O":
+        if not all(isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_)) for v in raw.reshape(-1)):
+            raise ValueError(f"{name} must be a number or an array of numbers; got {_short(value)}")
+    elif raw.dtype.kind not in "iuf":
+        raise ValueError(f"{name} must be a number or an array of numbers; got {_short(value)}"
+                         + (" (a bool is not a number here)" if raw.dtype.kind == "b" else ""))
+    a = np.array(raw, dtype=float, copy=True)
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite (no NaN or inf); got {value!r}")
+        raise ValueError(f"{name} must be finite (no NaN or inf); got {_short(value)}")
     return a
 
 
 def _species_array(value, name):
-    """A per-species parameter: a sequence of per-species items, or an array whose last axis is species."""
-    if isinstance(value, (list, tuple)):
-        items = [_as_float_array(v, f"{name}[{k}]") for k, v in enumerate(value)]
-        if not items:
-            raise ValueError(f"{name} must name at least one species")
-        try:
-            items = np.broadcast_arrays(*items)
-        except ValueError:
-            raise ValueError(f"the entries of {name} do not broadcast together") from None
-        return np.stack(items, axis=-1)
+    """A per-species parameter: a number, a list/tuple or an array, species on the LAST axis.
+
+    Lists and tuples mean exactly what ``numpy.asarray`` of them means: ``[[1, 2], [3, 4]]``
+    is two points of two species each (point 0: species masses 1 and 2), the same as
+    ``np.array([[1, 2], [3, 4]])``.
+    """
     a = _as_float_array(value, name)
     if a.ndim == 0:
         a = a[None]
+    if a.shape[-1] == 0:
+        raise ValueError(f"{name} must name at least one species")
     return a
 
 
@@ -106,6 +128,11 @@ class Mixture:
         A diameter list defaults to all ones, a mass list to all ones.
     fractions : sequence or array_like, shape (..., s), optional
         Mole fractions, each in [0, 1], summing to 1 (default: equal).
+
+        The rule for all three: the **last axis is the species**, and a (nested)
+        list or tuple means what ``numpy.asarray`` of it means, so
+        ``masses=[[1, 2], [3, 4]]`` and ``masses=np.array([[1, 2], [3, 4]])`` are the
+        same two points of two species (masses 1, 2 and 3, 4).  Ragged lists are refused.
     contact : str or callable, optional
         Pair correlation at contact: ``"carnahan-starling"`` (eq. (51), the
         default), ``"boltzmann"`` (:math:`\\chi=1`), or a callable
@@ -114,6 +141,14 @@ class Mixture:
         The species pair (a, b) whose :math:`\\sigma_{ab}` and
         :math:`v_0=\\sqrt{2T(1/m_a+1/m_b)}` set the reduced units (60)-(61).
         Default (0, 1); (0, 0) for one species.
+
+    Every parameter must be a real number or an array of them: strings (``phi="0.2"``),
+    bools, complex numbers and None are refused with a ``ValueError`` naming it.
+
+    A Mixture is **immutable** (as ``fractions.Fraction``, ``datetime`` or a frozen
+    dataclass): its arrays are read-only copies of the input and assigning an attribute
+    raises ``AttributeError``, so derived numbers (the cached contact values) can never
+    go stale.  :meth:`replace` returns a new, validated mixture with some parameters changed.
 
     Raises
     ------
@@ -213,6 +248,7 @@ class Mixture:
 
         model = _contact.resolve(contact)
         set_ = object.__setattr__
+        # broadcast_to gives read-only views of arrays owned by this mixture (copies of the input)
         set_(self, "phi", np.broadcast_to(phi_a, batch))
         set_(self, "masses", np.broadcast_to(m, batch + (s,)))
         set_(self, "diameters", np.broadcast_to(d, batch + (s,)))
@@ -221,6 +257,40 @@ class Mixture:
         set_(self, "contact_model", model)
         set_(self, "reference", reference)
         set_(self, "_chi", None)
+
+    # ---------------------------------------------------------- immutability
+    def __setattr__(self, name, value):
+        raise AttributeError(
+            f"a Mixture is immutable (cached contact values would go stale); use "
+            f"mixture.replace({name}=...) for a new, validated mixture")
+
+    def __delattr__(self, name):
+        raise AttributeError("a Mixture is immutable")
+
+    def __getstate__(self):
+        return {k: getattr(self, k) for k in self.__slots__ if k != "_chi"}
+
+    def __setstate__(self, state):
+        for k, v in state.items():
+            object.__setattr__(self, k, v)
+        object.__setattr__(self, "_chi", None)
+
+    def replace(self, **changes) -> "Mixture":
+        """A new mixture with ``changes`` applied (validated like the constructor).
+
+        Keywords: ``phi``, ``alpha`` or ``alpha_ij``, ``masses``, ``diameters``,
+        ``fractions``, ``contact``, ``reference``.
+        """
+        allowed = {"phi", "alpha", "alpha_ij", "masses", "diameters", "fractions", "contact", "reference"}
+        bad = set(changes) - allowed
+        if bad:
+            raise ValueError(f"replace() takes {', '.join(sorted(allowed))}; got {', '.join(sorted(bad))}")
+        kw = dict(phi=self.phi, masses=self.masses, diameters=self.diameters, fractions=self.fractions,
+                  alpha_ij=self.alpha_ij, contact=self.contact_model, reference=self.reference)
+        if "alpha" in changes:
+            kw.pop("alpha_ij")
+        kw.update(changes)
+        return Mixture(**kw)
 
     # ------------------------------------------------------------------ shape
     @property

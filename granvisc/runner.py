@@ -41,11 +41,14 @@ import io
 import json
 import math
 import os
+import re
+import signal
 import socket
 import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -63,14 +66,33 @@ __all__ = [
     "run_tasks",
     "write_table",
     "DaskUnavailable",
+    "SchedulerUnreachable",
+    "ResultWarning",
+    "OutputError",
+    "Interrupted",
+    "atomic_write",
+    "check_output_file",
+    "check_output_dir",
 ]
 
 #: Version of the result-file layout; part of every key.
 STORE_VERSION = 1
 
 
+#: Seconds to wait for a Dask scheduler to answer before giving up with one error line.
+DASK_CONNECT_TIMEOUT_S = 10.0
+
+
 class DaskUnavailable(ValueError):
     """``scheduler``/``dask_local`` was given but dask.distributed is not installed."""
+
+
+class ResultWarning(UserWarning):
+    """A finished result file is damaged (unreadable, truncated, garbled) and is recomputed."""
+
+
+class SchedulerUnreachable(ValueError):
+    """No Dask scheduler answered at the given address within :data:`DASK_CONNECT_TIMEOUT_S`."""
 
 
 # ------------------------------------------------------------------- keys
@@ -200,6 +222,10 @@ class RunStats:
         Sum of the wall times of the tasks computed now [s].
     backend : str
         ``"inline"``, ``"pool(N)"`` or ``"dask(<address>)"``.
+    recomputed : int
+        Result files found damaged (unreadable or not a result) and computed again.
+    keys : list of str
+        The keys of the sweep's tasks (for :meth:`ResultStore.discard`).
     """
 
     total: int
@@ -208,6 +234,8 @@ class RunStats:
     wall_seconds: float
     task_seconds: float
     backend: str
+    recomputed: int = 0
+    keys: list = dataclasses.field(default_factory=list)
 
 
 def _resolve(path: str):
@@ -237,34 +265,195 @@ def execute(func: str, args: dict, threads=None):
     return result, meta
 
 
-def _pool_init(threads):
+def _die_with_parent(parent_pid):
+    """Make this worker process end when the process that drives the sweep ends (even by kill -9).
+
+    Linux: ``prctl(PR_SET_PDEATHSIG, SIGKILL)``; everywhere: a daemon thread that polls the
+    parent's pid once a second (the fallback, and the check for a parent that died before
+    the prctl call).
+    """
+    import threading
+
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            PR_SET_PDEATHSIG = 1
+            libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no libc prctl
+            pass
+    if parent_pid is not None and os.getppid() != parent_pid:
+        os._exit(1)
+
+    def watch():
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != parent_pid:
+                os._exit(1)
+
+    if parent_pid is not None:
+        threading.Thread(target=watch, name="granvisc-parent-watch", daemon=True).start()
+
+
+def _pool_init(threads, parent_pid=None):
     # spawned workers: warnings are printed once, not turned into errors by a parent's filter
+    _die_with_parent(parent_pid)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to the driver, which stops the pool
     _set_threads(threads)
 
 
-# ------------------------------------------------------------------ store
-def _atomic_write(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+# ------------------------------------------------------------------ files
+class OutputError(ValueError):
+    """An output path that cannot or must not be written (the message names it and says why)."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """A sweep stopped by SIGINT (Ctrl-C) or SIGTERM; ``signum`` says which.  Finished blocks are kept."""
+
+    def __init__(self, signum=None):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _umask() -> int:
+    """The process umask (read without changing it where /proc allows; else set and restored at once)."""
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def output_target(path, label: str = "output") -> Path:
+    """The regular file that writing ``path`` replaces: ``path`` itself, or a symlink's final target.
+
+    Raises
+    ------
+    OutputError
+        If ``path`` (or the symlink's target) exists and is a directory, a device, a FIFO
+        or a socket: such a thing is never replaced by a file.
+    """
+    p = Path(path)
+    if p.is_symlink():
+        p = Path(os.path.realpath(p))  # write through the link (a dangling link: create its target)
+    if p.exists() and not p.is_file():
+        what = "a directory" if p.is_dir() else "not a regular file (a device, FIFO or socket)"
+        shown = f"{path} (-> {p})" if str(p) != str(path) else str(path)
+        raise OutputError(f"{label} {shown} is {what}; refusing to replace it with a file")
+    return p
+
+
+def _existing_ancestor(p: Path) -> Path:
+    q = p
+    while not q.exists() and not q.is_symlink():
+        if q.parent == q:
+            break
+        q = q.parent
+    return q
+
+
+def _probe_directory(d: Path, label: str, shown) -> None:
+    """Raise OutputError unless a file can be created (and removed) in the existing directory ``d``."""
+    if not d.is_dir():
+        raise OutputError(f"{label} {shown}: {d} is not a directory")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".granvisc-probe-", suffix=".tmp")
+    except OSError as exc:
+        raise OutputError(f"{label} {shown}: cannot create files in {d}: {exc.strerror or exc}") from None
+    os.close(fd)
+    try:
+        os.unlink(tmp)
+    except OSError:  # pragma: no cover - created a moment ago
+        pass
+
+
+def check_output_file(path, label: str = "output") -> Path:
+    """Check, before any work, that ``path`` can be written as a file; returns the file that will be replaced.
+
+    The path must be a new name or a regular file (or a symlink to one); its nearest
+    existing ancestor must be a directory in which a file can be created.
+
+    Raises
+    ------
+    OutputError
+        Naming ``label``, the path and the reason.
+    """
+    target = output_target(path, label)
+    _probe_directory(_existing_ancestor(target.parent), label, path)
+    return target
+
+
+def check_output_dir(path, label: str = "results folder") -> Path:
+    """Check, before any work, that ``path`` can serve as a results folder (see :meth:`ResultStore.claim`)."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OutputError(f"{label} {path} exists and is not a directory")
+    ResultStore(p).check_owner()
+    _probe_directory(p if p.is_dir() else _existing_ancestor(p), label, path)
+    return p
+
+
+def atomic_write(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically; the one writer of every file the package produces.
+
+    A temporary file in the target's directory is written, flushed and fsynced, given
+    the mode a normal new file would get (``0o666 & ~umask``, or the mode of the file it
+    replaces) and renamed over the target (:func:`os.replace`); on any failure it is
+    removed and the target is untouched.  A symlink is written through (its target is
+    replaced, the link kept); a directory, device, FIFO or socket is refused
+    (:class:`OutputError`).  Missing parent directories are created.  Returns the file written.
+    """
+    target = output_target(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        mode = target.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        mode = 0o666 & ~_umask()
+    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
+            os.fchmod(fh.fileno(), mode)
             os.fsync(fh.fileno())
-        os.replace(tmp, path)
+        os.replace(tmp, target)
     except BaseException:
-        if os.path.exists(tmp):
+        try:
             os.unlink(tmp)
+        except OSError:
+            pass
         raise
+    return target
+
+
+_atomic_write = atomic_write  # the name used before
+
+#: Name of the file that marks a directory as a results folder created (owned) by granvisc.
+MARKER = ".granvisc-results"
+_KEY_FILE = re.compile(r"^[0-9a-f]{8,64}\.(json|npz)$")
+_TMP_FILE = re.compile(r"^\.[0-9a-f]{8,64}\.(json|npz)\..*\.tmp$")
 
 
 class ResultStore:
-    """Finished task results, one file per key, in a directory.
+    """Finished task results, one file per key, in a directory the store owns.
 
     A result is a dict; if it holds numpy arrays it is stored as
     ``<key>.npz`` (arrays, plus the other items as JSON in ``__json__``),
-    otherwise as ``<key>.json``.  Files are written atomically; a file that
-    cannot be read (e.g. left by another program) counts as missing.
+    otherwise as ``<key>.json``.  Files are written atomically.  A file that cannot
+    be read, or whose content is not a result (truncated, empty, garbled, crafted),
+    counts as missing: :func:`run_tasks` warns, naming the file, and recomputes it.
+
+    Ownership.  The directory is marked by a file ``.granvisc-results`` when the
+    store creates it or adopts an empty one (:meth:`claim`); a non-empty directory
+    without the marker (other than one holding nothing but result files) is
+    refused, and :meth:`discard` deletes only result files of the store's own
+    naming, never anything else.
     """
 
     def __init__(self, directory):
@@ -273,6 +462,62 @@ class ResultStore:
     def _paths(self, key):
         return self.directory / f"{key}.json", self.directory / f"{key}.npz"
 
+    # ------------------------------------------------------------ ownership
+    def _foreign_entries(self) -> list:
+        return sorted(p.name for p in self.directory.iterdir()
+                      if not (p.name == MARKER or _KEY_FILE.match(p.name) or _TMP_FILE.match(p.name)))
+
+    def check_owner(self) -> None:
+        """Raise :class:`OutputError` unless the directory is absent, empty, marked, or holds only result files."""
+        d = self.directory
+        if d.is_symlink() or (d.exists() and not d.is_dir()):
+            if not d.is_dir():
+                raise OutputError(f"results folder {d} exists and is not a directory")
+        if not d.is_dir() or (d / MARKER).is_file():
+            return
+        foreign = self._foreign_entries()
+        if foreign:
+            shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+            raise OutputError(
+                f"results folder {d} is not empty and was not created by granvisc (no {MARKER} marker; it holds "
+                f"{shown}); give a new or empty folder, nothing in it is touched")
+
+    def claim(self) -> None:
+        """Create the directory (and parents) and mark it as the store's, after :meth:`check_owner`."""
+        self.check_owner()
+        try:
+            self.directory.mkdir(parents=True, exist_ok=True)
+            if not (self.directory / MARKER).is_file():
+                atomic_write(self.directory / MARKER, b"granvisc results folder: per-block sweep results; "
+                                                      b"safe to delete\n")
+        except OSError as exc:
+            raise OutputError(f"results folder {self.directory}: {exc.strerror or exc}") from None
+
+    def discard(self, keys=None) -> None:
+        """Delete the result files of ``keys`` (default: every result file) and stale temporary files.
+
+        Then the marker and the directory itself, if nothing else is left in it.  Files
+        the store did not write (other names) are never touched.  Only for a marked folder.
+        """
+        d = self.directory
+        if not d.is_dir() or not (d / MARKER).is_file():
+            return
+        wanted = None if keys is None else {f"{k}.json" for k in keys} | {f"{k}.npz" for k in keys}
+        for p in d.iterdir():
+            own = _KEY_FILE.match(p.name) and (wanted is None or p.name in wanted)
+            if (own or _TMP_FILE.match(p.name)) and p.is_file() and not p.is_symlink():
+                try:
+                    p.unlink()
+                except OSError:
+                    pass
+        try:
+            if [p.name for p in d.iterdir()] == [MARKER]:
+                (d / MARKER).unlink()
+                d.rmdir()
+        except OSError:  # another writer, or a file appeared: leave it
+            pass
+
+    # -------------------------------------------------------------- results
     def has(self, key) -> bool:
         j, z = self._paths(key)
         return j.is_file() or z.is_file()
@@ -282,6 +527,10 @@ class ResultStore:
             return set()
         return {p.stem for p in self.directory.iterdir() if p.suffix in (".json", ".npz") and not p.name.startswith(".")}
 
+    def file_of(self, key) -> Path:
+        j, z = self._paths(key)
+        return z if z.exists() else j
+
     def save(self, key, result: dict, meta: dict | None = None) -> None:
         arrays = {k: v for k, v in result.items() if isinstance(v, np.ndarray)}
         rest = {k: v for k, v in result.items() if k not in arrays}
@@ -290,25 +539,40 @@ class ResultStore:
         if arrays:
             buf = io.BytesIO()
             np.savez(buf, __json__=np.array(json.dumps(doc)), **arrays)
-            _atomic_write(z, buf.getvalue())
+            atomic_write(z, buf.getvalue())
+            other = j
         else:
-            _atomic_write(j, json.dumps(doc, indent=1).encode())
+            atomic_write(j, json.dumps(doc, indent=1).encode())
+            other = z
+        if other.is_file() and not other.is_symlink():  # a corrupt file of the other form would shadow this one
+            try:
+                other.unlink()
+            except OSError:
+                pass
 
     def load(self, key):
-        """``(result, meta)`` of ``key``; raises ``KeyError`` if absent or unreadable."""
+        """``(result, meta)`` of ``key``; raises ``KeyError`` if absent, unreadable or not a result."""
         j, z = self._paths(key)
         try:
             if z.is_file():
                 with np.load(z, allow_pickle=False) as f:
                     doc = json.loads(str(f["__json__"]))
+                    if not isinstance(doc, dict) or not isinstance(doc.get("result"), dict):
+                        raise ValueError("not a result document")
                     result = dict(doc["result"])
                     result.update({k: np.array(f[k]) for k in f.files if k != "__json__"})
-                return result, doc.get("meta", {})
-            with open(j) as fh:
-                doc = json.load(fh)
-            return doc["result"], doc.get("meta", {})
-        except (OSError, ValueError, KeyError) as exc:
-            raise KeyError(f"no readable result for {key} in {self.directory}: {exc}") from None
+            else:
+                with open(j, "rb") as fh:
+                    doc = json.loads(fh.read().decode("utf-8"))
+                if not isinstance(doc, dict) or not isinstance(doc.get("result"), dict):
+                    raise ValueError("not a result document")
+                result = doc["result"]
+            meta = doc.get("meta", {})
+            if not isinstance(meta, dict):
+                raise ValueError("meta is not a table")
+            return result, meta
+        except Exception as exc:  # noqa: BLE001 - any damage to a file (zip, JSON, UTF-8, ...) means "missing"
+            raise KeyError(f"no readable result for {key} in {self.directory}: {type(exc).__name__}: {exc}") from None
 
 
 # ---------------------------------------------------------------- running
@@ -330,7 +594,13 @@ def _dask_client(scheduler, dask_local):
         return Client(cluster), cluster, f"dask(LocalCluster, {int(dask_local)} workers)"
     if not isinstance(scheduler, str) or not scheduler:
         raise ValueError(f"scheduler must be an address such as tcp://HOST:PORT; got {scheduler!r}")
-    return Client(scheduler, timeout=30), None, f"dask({scheduler})"
+    try:
+        client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise SchedulerUnreachable(
+            f"cannot connect to the Dask scheduler at {scheduler} within {DASK_CONNECT_TIMEOUT_S:g} s "
+            f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'no reply'})") from None
+    return client, None, f"dask({scheduler})"
 
 
 def run_tasks(
@@ -343,6 +613,7 @@ def run_tasks(
     progress: bool = True,
     desc: str = "sweep",
     provenance_info: dict | None = None,
+    validate=None,
 ) -> RunStats:
     """Compute every task whose result is not in ``store``; write each result as it finishes.
 
@@ -363,6 +634,16 @@ def run_tasks(
         Label of the progress bar.
     provenance_info : dict, optional
         Stored with every result (:func:`provenance` by default).
+    validate : callable, optional
+        ``validate(task, result)`` raises ``ValueError`` (or any exception) if a result read
+        back from ``store`` does not belong to ``task`` (wrong columns, lengths, ...).  Every
+        finished file is read back before it is reused; one that cannot be read or fails this
+        check counts as missing: a :class:`ResultWarning` names the file and it is recomputed.
+
+    Signals.  SIGTERM is handled like Ctrl-C while this runs (in the main thread): the
+    pool's workers are stopped, finished results are kept, and :class:`Interrupted` (a
+    ``KeyboardInterrupt``) is raised.  Pool workers also die with this process if it is
+    killed outright (:func:`_die_with_parent`).
 
     Returns
     -------
@@ -385,7 +666,22 @@ def run_tasks(
     tasks = list(unique.values())
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1):
         raise ValueError(f"workers must be an integer >= 1; got {workers!r}")
+    store.claim()
     done = store.keys()
+    recomputed = 0
+    for t in tasks:
+        if t.key not in done:
+            continue
+        try:
+            result, _ = store.load(t.key)
+            if validate is not None:
+                validate(t, result)
+        except Exception as exc:  # noqa: BLE001 - a damaged block of any kind is recomputed
+            done.discard(t.key)
+            recomputed += 1
+            reason = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+            warnings.warn(f"damaged result file {store.file_of(t.key)} counts as missing and is recomputed "
+                          f"({reason})", ResultWarning, stacklevel=2)
     pending = [t for t in tasks if t.key not in done]
     pending.sort(key=lambda t: -t.cost)
     reused = len(tasks) - len(pending)
@@ -393,7 +689,8 @@ def run_tasks(
     total_w = sum(t.weight for t in tasks)
     bar = tqdm(total=total_w, initial=total_w - sum(t.weight for t in pending), desc=desc, unit="point",
                disable=None if progress is None else not progress, dynamic_ncols=True, smoothing=0.1)
-    stats = RunStats(total=len(tasks), reused=reused, computed=0, wall_seconds=0.0, task_seconds=0.0, backend="none")
+    stats = RunStats(total=len(tasks), reused=reused, computed=0, wall_seconds=0.0, task_seconds=0.0, backend="none",
+                     recomputed=recomputed, keys=[t.key for t in tasks])
 
     def record(task, result, meta):
         store.save(task.key, result, {**prov, **meta})
@@ -401,6 +698,7 @@ def run_tasks(
         stats.task_seconds += float(meta.get("task_seconds", 0.0))
         bar.update(task.weight)
 
+    previous_term = _install_sigterm()
     try:
         if not pending:
             stats.backend = "none (all finished)"
@@ -434,7 +732,8 @@ def run_tasks(
 
                 stats.backend = f"pool({n})"
                 ctx = mp.get_context("spawn")  # no fork of a process that may hold Numba/OpenMP threads
-                pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_pool_init, initargs=(1,))
+                pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=_pool_init,
+                                              initargs=(1, os.getpid()))
                 try:
                     futures = {pool.submit(execute, t.func, t.args, 1): t for t in pending}
                     for f in cf.as_completed(futures):
@@ -446,12 +745,41 @@ def run_tasks(
                     pool.shutdown(wait=False, cancel_futures=True)
                     for proc in procs:  # the running tasks' results would be lost anyway
                         proc.terminate()
+                    for proc in procs:
+                        proc.join(timeout=5)
+                        if proc.is_alive():
+                            proc.kill()
                     raise
                 pool.shutdown(wait=True)
     finally:
+        _restore_sigterm(previous_term)
         bar.close()
         stats.wall_seconds = time.perf_counter() - t_start
     return stats
+
+
+def _raise_interrupted(signum, frame):
+    raise Interrupted(signum)
+
+
+def _install_sigterm():
+    """SIGTERM -> :class:`Interrupted` (like Ctrl-C) in the main thread; returns the previous handler."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    try:
+        return signal.signal(signal.SIGTERM, _raise_interrupted)
+    except (ValueError, OSError):  # pragma: no cover
+        return None
+
+
+def _restore_sigterm(previous):
+    if previous is not None:
+        try:
+            signal.signal(signal.SIGTERM, previous)
+        except (ValueError, OSError):  # pragma: no cover
+            pass
 
 
 # ------------------------------------------------------------------ table

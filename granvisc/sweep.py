@@ -55,6 +55,9 @@ from . import __version__
 from . import runner as _runner
 from . import status as _st
 from .mixture import Mixture
+from .validate import strict_bool
+
+parse_bool = strict_bool  #: the strict yes/no parser of spec entries (see :func:`granvisc.validate.strict_bool`)
 
 __all__ = [
     "SpecError",
@@ -69,6 +72,11 @@ __all__ = [
     "write_table",
     "COLUMNS",
     "DEFAULT_CHUNK",
+    "MAX_GRID_POINTS",
+    "MIXTURE_KEYS",
+    "strict_bool",
+    "parse_bool",
+    "check_grid_size",
 ]
 
 #: Theory outputs in the table (per species: gamma_i, c_i, eta_kinetic_i).
@@ -82,6 +90,13 @@ DEFAULT_CHUNK = 20000
 #: Top-level tables and keys a specification file may have.
 SPEC_KEYS = ("out", "seed", "mixture", "grid", "points", "theory", "esmc", "run")
 RUN_KEYS = ("workers", "scheduler", "dask_local", "results")
+#: Keys a ``[mixture]`` table may have (the :class:`granvisc.Mixture` arguments a sweep takes).
+MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "alpha_ij",
+                "contact", "reference")
+#: Most points one sweep may have (a grid, or one swept parameter's NUM).  The theory sweep holds
+#: the whole grid in memory, ~200 bytes per binary point (parameters, chi_ij, alpha_ij, outputs):
+#: 2e7 points are ~4 GB.  Larger grids are refused before anything is allocated; split them.
+MAX_GRID_POINTS = 20_000_000
 
 
 class SpecError(ValueError):
@@ -108,15 +123,32 @@ def parse_param(text: str, allowed=SHORTHAND):
             lo, hi, num = spec.split(":")
             if int(num) < 1 or float(num) != int(num):
                 raise ValueError
-            values = np.linspace(float(lo), float(hi), int(num))
+            check_grid_size(int(num), f"{name} (NUM)")
+            values = np.linspace(_finite(lo), _finite(hi), int(num))
         else:
-            values = np.array([float(v) for v in spec.split(",") if v.strip()])
+            values = np.array([_finite(v) for v in spec.split(",") if v.strip()])
+    except SpecError:
+        raise
     except ValueError:
         raise SpecError(f"bad values for {name}: {spec!r} (START:STOP:NUM with NUM an integer >= 1, "
-                        "or comma-separated numbers)") from None
+                        "or comma-separated finite numbers)") from None
     if values.size == 0:
         raise SpecError(f"no values for {name}")
     return name, values
+
+
+def _finite(text) -> float:
+    v = float(text)
+    if not math.isfinite(v):
+        raise ValueError(f"not finite: {text!r}")
+    return v
+
+
+def check_grid_size(n: int, what: str = "the grid") -> None:
+    """Raise :class:`SpecError` if ``n`` points exceed :data:`MAX_GRID_POINTS` (before anything is allocated)."""
+    if n > MAX_GRID_POINTS:
+        raise SpecError(f"{what} has {n:.3g} points, more than the limit of {MAX_GRID_POINTS:.3g} "
+                        "(granvisc.sweep.MAX_GRID_POINTS); split the sweep into several")
 
 
 def values_of(name: str, value) -> np.ndarray:
@@ -128,18 +160,26 @@ def values_of(name: str, value) -> np.ndarray:
         num = value["num"]
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise SpecError(f"grid.{name}.num must be an integer >= 1; got {num!r}")
+        check_grid_size(num, f"grid.{name}")
         try:
-            return np.linspace(float(value["start"]), float(value["stop"]), num)
+            if any(isinstance(value[k], (bool, str)) for k in ("start", "stop")):
+                raise TypeError
+            return np.linspace(_finite(value["start"]), _finite(value["stop"]), num)
         except (TypeError, ValueError):
             raise SpecError(f"grid.{name}: start and stop must be numbers; got {value!r}") from None
     if isinstance(value, (list, tuple)):
         if not value:
             raise SpecError(f"grid.{name}: no values")
+        check_grid_size(len(value), f"grid.{name}")
         try:
-            return np.array([float(v) for v in value])
+            if any(isinstance(v, (bool, str)) for v in value):
+                raise TypeError
+            return np.array([_finite(v) for v in value])
         except (TypeError, ValueError):
-            raise SpecError(f"grid.{name}: values must be numbers; got {value!r}") from None
+            raise SpecError(f"grid.{name}: values must be finite numbers; got {value!r}") from None
     if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not math.isfinite(value):
+            raise SpecError(f"grid.{name}: values must be finite numbers; got {value!r}")
         return np.array([float(value)])
     raise SpecError(f"grid.{name}: expected a number, a list or {{start, stop, num}}; got {value!r}")
 
@@ -179,6 +219,13 @@ def load_spec(path) -> dict:
             raise SpecError(f"{path}: unknown [run] entries {sorted(bad)}; allowed: {', '.join(RUN_KEYS)}")
     if "points" in spec and (not isinstance(spec["points"], list) or not all(isinstance(p, dict) for p in spec["points"])):
         raise SpecError(f"{path}: points must be an array of tables ([[points]])")
+    bad = set(spec.get("mixture", {})) - set(MIXTURE_KEYS)
+    if bad:
+        raise SpecError(f"{path}: unknown [mixture] entries {sorted(bad)}; allowed: {', '.join(MIXTURE_KEYS)}")
+    for k in ("out", "results"):
+        v = spec.get(k) if k == "out" else spec.get("run", {}).get(k)
+        if v is not None and (not isinstance(v, str) or not v):
+            raise SpecError(f"{path}: {k} must be a file name (a non-empty string); got {v!r}")
     spec["grid"] = {k: values_of(k, v) for k, v in spec.get("grid", {}).items()}
     return spec
 
@@ -225,6 +272,10 @@ def grid_points(base: dict, grid: dict, points=()) -> list[dict]:
 # --------------------------------------------------------- theory sweep
 def _flat_mixture(base: dict, grid: dict):
     """The Mixture of the whole grid (validated once) and its flattened arrays."""
+    unknown = set(base) - set(MIXTURE_KEYS)
+    if unknown:
+        raise SpecError(f"unknown mixture parameters {sorted(unknown)}; allowed: {', '.join(MIXTURE_KEYS)}")
+    check_grid_size(_grid_size(grid))
     names = list(grid)
     for n in names:
         if n in base and n not in SHORTHAND:
@@ -264,6 +315,22 @@ def _flat_mixture(base: dict, grid: dict):
             v = kw.get(k, {"mass_ratio": 1.0, "size_ratio": 1.0, "x1": 0.5}.get(k))
             params[k] = np.broadcast_to(np.asarray(v, float), (N,)).copy()
     return mix, arrays, params
+
+
+_CHUNK_ARRAYS = (*COLUMNS, "gamma", "c", "eta_kinetic_species", "status")
+
+
+def _check_chunk(task, result) -> None:
+    """A stored block must be the result of ``task``: every column, of the task's length and species count."""
+    n = int(task.weight)
+    s = task.args["masses"].shape[-1]
+    for k in _CHUNK_ARRAYS:
+        v = result.get(k)
+        if not isinstance(v, np.ndarray):
+            raise ValueError(f"column {k!r} is missing")
+        want = (n, s) if k in ("gamma", "c", "eta_kinetic_species") else (n,)
+        if v.shape != want or v.dtype.kind not in ("f" if k != "status" else "iu"):
+            raise ValueError(f"column {k!r} has shape {v.shape} and type {v.dtype}, expected {want}")
 
 
 def _theory_chunk(phi, masses, diameters, fractions, alpha_ij, reference, contact, thermostat, cumulants, engine):
@@ -324,11 +391,12 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         For bad mixture input (named by :class:`granvisc.Mixture`), a parameter
         that cannot be swept, ``chunk < 1``, a bad thermostat.
     """
-    from ._engine import AUTO_NUMBA_MIN_POINTS
+    from . import _engine
     from .viscosity import THERMOSTATS
 
-    if thermostat not in THERMOSTATS:
+    if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
+    cumulants = strict_bool(cumulants, "cumulants", strings=False)
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise ValueError(f"chunk must be an integer >= 1 (grid points per task); got {chunk!r}")
     contact = base.get("contact")
@@ -336,7 +404,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         raise SpecError("a sweep takes the contact model by name (e.g. 'carnahan-starling')")
     mix, arrays, params = _flat_mixture(base, grid)
     N = mix.size
-    engine = "numba" if N > AUTO_NUMBA_MIN_POINTS else "python"
+    engine = _engine.choose("auto", N, mix.s)
     spec_key = _runner.canonical({
         "kind": "granvisc-theory", "version": __version__, "base": base,
         "grid": {k: np.asarray(v, float).tolist() for k, v in grid.items()},
@@ -355,9 +423,29 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         store = _runner.ResultStore(tmp if results_dir is None else results_dir)
         if workers is None and scheduler is None and dask_local is None:
             workers = 1  # in this process, all Numba threads
-        stats = _runner.run_tasks(tasks, store, workers=workers, scheduler=scheduler, dask_local=dask_local,
-                                  progress=progress, desc="granvisc sweep", provenance_info=prov)
-        parts = [store.load(t.key) for t in tasks]
+        run = dict(workers=workers, scheduler=scheduler, dask_local=dask_local, progress=progress,
+                   desc="granvisc sweep", provenance_info=prov, validate=_check_chunk)
+        stats = _runner.run_tasks(tasks, store, **run)
+        parts = {}
+        for attempt in range(2):  # a block removed or damaged meanwhile (another writer): computed once more
+            missing = []
+            for t in tasks:
+                if t.key in parts:
+                    continue
+                try:
+                    part = store.load(t.key)
+                    _check_chunk(t, part[0])
+                    parts[t.key] = part
+                except Exception:  # noqa: BLE001
+                    missing.append(t)
+            if not missing:
+                break
+            if attempt == 0:
+                _runner.run_tasks(missing, store, **{**run, "progress": False})
+        else:
+            raise RuntimeError(f"the results of {len(missing)} block(s) in {store.directory} were removed or damaged "
+                               "while the sweep ran (another process writing the same results folder?)")
+        parts = [parts[t.key] for t in tasks]
     res = {k: np.concatenate([p[0][k] for p in parts]) if parts else np.zeros(0) for k in
            (*COLUMNS, "gamma", "c", "eta_kinetic_species", "status")}
     revs = sorted({p[1].get("git_revision", "unknown") for p in parts})

@@ -19,6 +19,7 @@ import numpy as np
 from . import _engine
 from . import status as _st
 from .mixture import Mixture
+from .validate import strict_bool
 
 __all__ = ["shear_viscosity", "homogeneous_state", "kinetic_viscosity", "Result", "THERMOSTATS"]
 
@@ -112,12 +113,35 @@ def _flatten(mix: Mixture):
             flat(mix.chi, (N, s, s)), flat(mix.alpha_ij, (N, s, s)), flat(mix.phi, (N,)))
 
 
+def _check_state_mixture(state: Result, mix: Mixture) -> None:
+    """Raise ValueError unless ``state`` was computed for a mixture with the same homogeneous state as ``mix``.
+
+    The state (35) depends on the masses, fractions, alpha_ij and the collision
+    frequencies x_j sigma_ij^2 chi_ij (diameters, phi and the contact model through chi);
+    not on the thermostat ((30) is the same for both) nor on the reference pair of the units.
+    """
+    other = state.mixture
+    if other is None:
+        raise ValueError("state carries no mixture (build it with homogeneous_state(mixture)); cannot check that "
+                         "it belongs to this mixture")
+    if other is mix:
+        return
+    if other.s != mix.s or other.shape != mix.shape:
+        raise ValueError(f"state was computed for a mixture of shape {other.shape} with {other.s} species; "
+                         f"this mixture has shape {mix.shape} and {mix.s}")
+    for name in ("masses", "fractions", "diameters", "alpha_ij", "phi", "chi"):
+        if not np.array_equal(getattr(other, name), getattr(mix, name)):
+            raise ValueError(f"state was computed for a different mixture ({name} differ); compute it with "
+                             "homogeneous_state(mixture) for this mixture")
+
+
 def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=None):
     if not isinstance(mix, Mixture):
         raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mix).__name__}")
-    if thermostat not in THERMOSTATS:
+    if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
-    if on_failure not in ("raise", "nan"):
+    cumulants = strict_bool(cumulants, "cumulants", strings=False)
+    if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
         raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
     kappa_val = THERMOSTATS[thermostat]
     N, s = mix.size, mix.s
@@ -134,11 +158,12 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
                              f"the mixture {mix.shape} and {s}")
         if state.cumulants != bool(cumulants):
             raise ValueError(f"state was computed with cumulants={state.cumulants}; this call has cumulants={bool(cumulants)}")
+        _check_state_mixture(state, mix)
         gam[:] = state.gamma.reshape(N, s)
     cc = np.full((N, s), np.nan)
     etai = np.full((N, s), np.nan)
     stat = np.zeros(N, dtype=np.int64)
-    eng = _engine.choose(engine, N)
+    eng = _engine.choose(engine, N, s)
     K = _engine.kernel(eng)
     if N:
         if eng == "numba":
@@ -182,9 +207,12 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
         simulated case); ``"free"``: free cooling, :math:`\\xi^{(0)}=0`.  Enters (46).
     cumulants : bool
         Keep the fourth cumulants :math:`c_i` of (43) (default).  ``False`` sets
-        :math:`c_i = 0` everywhere, as CFD codes such as MFIX do.
+        :math:`c_i = 0` everywhere, as CFD codes such as MFIX do.  A bool (or 0/1);
+        anything else, strings included, is a ``ValueError``.
     engine : {"auto", "python", "numba"}
-        ``"auto"``: plain Python below 64 points, Numba-compiled above.
+        ``"auto"``: by cost, points x s^3 (plain Python below 64 binary points, or one
+        point of 8 species; Numba-compiled above).  Both engines run the same algorithm
+        and give the same status and, to rounding, the same numbers.
     on_failure : {"raise", "nan"}
         Where the theory has no physical solution (see :mod:`granvisc.status`):
         raise :class:`granvisc.status.NoPhysicalSolution`, or return NaN there
@@ -192,7 +220,8 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
     state : Result, optional
         A homogeneous state computed before for the same mixture and ``cumulants``
         (:func:`homogeneous_state`, or another call's result): the root search is
-        skipped.  The state does not depend on the thermostat ((30) is the same
+        skipped.  A state of another mixture (different masses, fractions, diameters,
+        alpha_ij, phi or contact values) or another ``cumulants`` is a ``ValueError``.  The state does not depend on the thermostat ((30) is the same
         for both), so one state serves the driven and the free-cooling viscosity.
 
     Returns
