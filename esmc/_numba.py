@@ -13,8 +13,10 @@ cache
     re-checks only the source file of the cached function itself, not the
     files of the functions it calls (and inlines), so an edit of
     ``collide.py`` would leave a stale ``advance`` in the cache;
-    :func:`_drop_stale_cache` therefore keeps a hash of all the package's
-    sources and removes the package's cache files when it changes.
+    :func:`_drop_stale_cache` therefore keeps a hash of the sources of the
+    modules that hold kernels (:data:`KERNEL_MODULES`) and removes the
+    package's cache files when it changes.  Pure-Python modules (api, cli,
+    checkpoint, sweep, ...) are not part of the hash: no kernel inlines them.
 fastmath
     Off.  The kernels are bound by random memory access, branches and the
     random-number generator rather than by floating-point throughput, and
@@ -45,15 +47,18 @@ import numba
 
 CACHE = os.environ.get("ESMC_NUMBA_CACHE", "1") != "0"
 
+#: The modules that define numba kernels (or constants the kernels inline); a change in any
+#: of them invalidates the package's numba cache.  A new kernel module must be added here.
+KERNEL_MODULES = ("_numba.py", "advance.py", "collide.py", "measure.py", "rng.py", "state.py", "stream.py")
+
 
 def _drop_stale_cache() -> None:
-    """Remove esmc's numba cache files if any esmc source changed since they were written."""
+    """Remove esmc's numba cache files if a kernel module's source changed since they were written."""
     here = os.path.dirname(os.path.abspath(__file__))
     digest = hashlib.sha256()
-    for name in sorted(os.listdir(here)):
-        if name.endswith(".py"):
-            with open(os.path.join(here, name), "rb") as fh:
-                digest.update(name.encode() + b"\0" + fh.read())
+    for name in sorted(KERNEL_MODULES):
+        with open(os.path.join(here, name), "rb") as fh:
+            digest.update(name.encode() + b"\0" + fh.read())
     stamp = digest.hexdigest()
     cache = os.path.join(here, "__pycache__")
     marker = os.path.join(cache, "esmc-kernels.sha256")

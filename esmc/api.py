@@ -56,6 +56,13 @@ MAX_COLLISIONS_PER_STEP = 0.2
 WARN_COLLISIONS_PER_STEP = 0.05
 #: Fewer collisions per particle than this in the measurement window: warning.
 WARN_WINDOW_COLLISIONS = 20.0
+#: Most steps a run may plan (``max_steps=`` of :func:`simulate`, ``--max-steps``): duration / h above
+#: this is refused with the valid range of h.  A paper-size run is ~2e4 steps, a long dense one ~2e6.
+MAX_STEPS = 10_000_000
+#: Most replicas of one run.
+MAX_REPLICAS = 1_000_000
+#: Most time-series bins of one run.
+MAX_BINS = 1_000_000
 #: Target number of time-series bins of a run.
 TARGET_BINS = 400
 #: Target wall time of one kernel call [s] (progress, Ctrl-C latency).
@@ -228,7 +235,7 @@ def _jsonable(v):
 
 # --------------------------------------------------------------- validation
 def _number(value, name, *, lo=None, hi=None, lo_open=False, integer=False):
-    if isinstance(value, bool):
+    if isinstance(value, (bool, np.bool_, str, bytes)) or value is None:
         raise ValueError(f"{name} must be a number; got {value!r}")
     if integer:
         if not isinstance(value, (int, np.integer)):
@@ -365,8 +372,30 @@ def _measure_flags(measure, system):
     return names, flags
 
 
+def _thermostat_arg(thermostat):
+    if isinstance(thermostat, (bool, np.bool_)):
+        return bool(thermostat)
+    raise ValueError(f"thermostat must be True or False; got {thermostat!r}")
+
+
+def _max_steps_arg(max_steps):
+    return MAX_STEPS if max_steps is None else _number(max_steps, "max_steps", lo=1, integer=True)
+
+
+def threads_arg(threads):
+    """``threads=``: ``None`` (all cores) or an integer from 1 to the number numba may use; else ValueError."""
+    if threads is None:
+        return None
+    top = _numba.max_threads()
+    if (isinstance(threads, (bool, np.bool_)) or not isinstance(threads, (int, np.integer))
+            or not 1 <= int(threads) <= top):
+        raise ValueError(f"threads (--threads) must be an integer from 1 to {top} (the threads numba may use, "
+                         f"NUMBA_NUM_THREADS); got {threads!r}")
+    return int(threads)
+
+
 def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, estimator, thermostat, bins=None,
-         measure=None):
+         measure=None, max_steps=None):
     """Validate the inputs and lay out the run; returns ``(system, params, shears, layout)``.
 
     Raises
@@ -376,7 +405,9 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
     """
     if not all(hasattr(mixture, a) for a in ("masses", "chi", "alpha_ij", "size")):
         raise ValueError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
-    replicas = _number(replicas, "replicas", lo=1, integer=True)
+    replicas = _number(replicas, "replicas", lo=1, hi=MAX_REPLICAS, integer=True)
+    thermostat = _thermostat_arg(thermostat)
+    max_steps = _max_steps_arg(max_steps)
     seed = _number(seed, "seed", lo=0, hi=2**63 - 1, integer=True)
     duration = _number(duration, "duration", lo=0.0, lo_open=True)
     auto_burn = isinstance(burn_in, str) and burn_in == "auto"
@@ -424,6 +455,18 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
         )
     if float(np.max(shears)) * h > 0.05:
         raise ValueError(f"shear * h = {float(np.max(shears)) * h:g}: the strain per step is too large (limit 0.05)")
+    planned = duration / h
+    if not (math.isfinite(planned) and planned <= max_steps):
+        h_hi = MAX_COLLISIONS_PER_STEP / float(per_h.max())
+        if float(np.max(shears)) > 0:
+            h_hi = min(h_hi, 0.05 / float(np.max(shears)))
+        h_lo = duration / max_steps
+        rng = (f"valid h for this duration: {h_lo:.3g} to {h_hi:.3g}" if h_lo <= h_hi
+               else f"no h works for duration {duration:g}: lower duration")
+        raise ValueError(
+            f"h = nu*dt (--time-step) = {h:g} with duration {duration:g} plans {planned:.3g} steps, more than "
+            f"max_steps = {max_steps:g} (--max-steps); {rng}, or raise max_steps"
+        )
 
     # relaxation: the run starts from Maxwellians at one temperature, which is the
     # stationary state only for an elastic, unsheared mixture
@@ -441,7 +484,7 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
 
     # steps and bins
     want = int(math.ceil(duration / h - 1e-9))
-    nbins = TARGET_BINS if bins is None else _number(bins, "bins", lo=1, integer=True)
+    nbins = TARGET_BINS if bins is None else _number(bins, "bins", lo=1, hi=MAX_BINS, integer=True)
     bin_steps = max(1, int(round(want / nbins)))
     nbins = max(1, int(math.ceil(want / bin_steps)))
     total_steps = nbins * bin_steps
@@ -491,7 +534,7 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
         "burn_in": burn_in,
         "h": h,
         "estimator": estimator,
-        "thermostat": bool(thermostat),
+        "thermostat": thermostat,
         "bin_steps": bin_steps,
         "nbins": nbins,
         "total_steps": total_steps,
@@ -500,6 +543,34 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
     layout = dict(total_steps=total_steps, bin_steps=bin_steps, nbins=nbins, bin_width=bin_width, flags=flags,
                   relaxation_time=tau_max, collision_fraction=worst)
     return system, params, shears, layout
+
+
+def state_bytes(system, replicas, nbins) -> int:
+    """Memory of the state of ``replicas`` replicas [bytes] (velocities and time series dominate)."""
+    from .measure import NSUM, n_series
+
+    s = system.s
+    per = system.N * 3 * 8 + nbins * n_series(s) * 8 + s * (NSUM + 2 * s) * 8 + 128
+    return int(replicas) * per
+
+
+def _physical_memory():
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return None
+
+
+def check_memory(system, replicas, nbins) -> None:
+    """Refuse a run whose state would not fit in this machine's memory (instead of a MemoryError, or swapping)."""
+    need = state_bytes(system, replicas, nbins)
+    have = _physical_memory()
+    if have is not None and need > 0.5 * have:
+        raise ValueError(
+            f"the run's state needs {need / 2**30:.3g} GiB ({replicas} replicas x {system.N} particles, {nbins} "
+            f"time-series bins), more than half of this machine's memory ({have / 2**30:.3g} GiB); lower particles "
+            "or replicas (or bins)"
+        )
 
 
 def _configs(system, params, shears, layout):
@@ -595,6 +666,7 @@ def simulate(
     thermostat: bool = True,
     bins: int | None = None,
     measure=None,
+    max_steps: int | None = None,
 ) -> SimulationResult:
     """Simulate the driven granular mixture in uniform shear flow by ESMC (Section V).
 
@@ -630,7 +702,8 @@ def simulate(
     estimator : {"plateau", "extrapolate"}
         See :mod:`esmc.estimate`.
     threads : int, optional
-        Threads for the replica loop (default: all).
+        Threads for the replica loop, from 1 to the number numba may use
+        (``NUMBA_NUM_THREADS``, normally the cores); default: all.
     progress : bool
         Show a tqdm progress bar with ETA.
     checkpoint : str, optional
@@ -656,6 +729,9 @@ def simulate(
         not computed (their per-candidate or per-collision work is skipped) and are
         ``None`` in the result.  The dynamics, and so every measured number, is the
         same bit for bit whatever is measured.
+    max_steps : int, optional
+        Most steps the run may plan, ``duration / h`` (default :data:`MAX_STEPS`, 1e7):
+        a tiny ``h`` is refused with the valid range instead of running for days.
 
     Returns
     -------
@@ -683,24 +759,33 @@ def simulate(
     """
     particles = _number(particles, "particles", lo=2, integer=True)
     checkpoint_every = _number(checkpoint_every, "checkpoint_every", lo=0.0)
+    threads = threads_arg(threads)
+    for name, flag in (("progress", progress), ("resume", resume), ("keep_checkpoint", keep_checkpoint),
+                       ("theory", theory)):
+        if not isinstance(flag, (bool, np.bool_)):
+            raise ValueError(f"{name} must be True or False; got {flag!r}")
+    if checkpoint is not None and not isinstance(checkpoint, (str, os.PathLike)):
+        raise ValueError(f"checkpoint must be a file name, 'auto' or None; got {checkpoint!r}")
     system, params, shears, layout = plan(
         mixture, particles=particles, replicas=replicas, seed=seed, shear=shear, duration=duration,
         burn_in=burn_in, h=h, estimator=estimator, thermostat=thermostat, bins=bins, measure=measure,
+        max_steps=max_steps,
     )
     R = params["replicas"]
+    check_memory(system, R, layout["nbins"])
     if checkpoint == "auto":
         checkpoint = default_checkpoint_path(params)
+    if checkpoint is not None:
+        checkpoint = os.fspath(checkpoint)
+    # the folder of the checkpoint is made by the first save; removed again with the checkpoint if made here
+    made_dir = checkpoint is not None and not os.path.isdir(os.path.dirname(os.path.abspath(checkpoint)))
     cfg = _configs(system, params, shears, layout)
 
     state = None
     wall_before = 0.0
     if checkpoint is not None and resume and os.path.exists(checkpoint):
         state, meta = _ckpt.load(checkpoint)
-        if meta.get("params") != json.loads(json.dumps(params)):
-            raise _ckpt.CheckpointError(
-                f"checkpoint {checkpoint} belongs to a different run (parameters differ); "
-                "remove it or run without --resume"
-            )
+        _ckpt.check_run(checkpoint, state, meta, params, system, layout["nbins"])
         wall_before = float(meta.get("wall_seconds", 0.0))
     elif resume and checkpoint is not None:
         warnings.warn(f"no checkpoint at {checkpoint}; starting afresh", EsmcWarning, stacklevel=2)
@@ -710,8 +795,8 @@ def simulate(
                     checkpoint_every=checkpoint_every, wall_before=wall_before)
     result = _assemble(mixture, system, params, shears, layout, state, wall, theory)
     result.checkpoint = checkpoint
-    if checkpoint is not None and not keep_checkpoint and os.path.exists(checkpoint):
-        os.unlink(checkpoint)
+    if checkpoint is not None and not keep_checkpoint:
+        _ckpt.remove(checkpoint, remove_dir=made_dir)
     return result
 
 
@@ -820,7 +905,7 @@ def _block_range(block, replicas):
 def simulate_block(mixture, *, block, particles=DEFAULTS["particles"], replicas=DEFAULTS["replicas"],
                    seed=DEFAULTS["seed"], shear=DEFAULTS["shear"], duration=DEFAULTS["duration"],
                    burn_in=DEFAULTS["burn_in"], h=DEFAULTS["h"], estimator="plateau", thermostat=True, bins=None,
-                   measure=None, threads=None) -> dict:
+                   measure=None, threads=None, max_steps=None) -> dict:
     """Run only the replicas ``block = (first, stop)`` of the run ``simulate(mixture, ...)`` would make.
 
     Replica *r* has the same random stream, shear rate and therefore the same
@@ -832,7 +917,7 @@ def simulate_block(mixture, *, block, particles=DEFAULTS["particles"], replicas=
     ----------
     block : (int, int)
         Global replica indices ``first <= r < stop``, within ``range(replicas)``.
-    particles, replicas, seed, shear, duration, burn_in, h, estimator, thermostat, bins, measure, threads
+    particles, replicas, seed, shear, duration, burn_in, h, estimator, thermostat, bins, measure, threads, max_steps
         As for :func:`simulate` (``replicas`` is the size of the whole run).
 
     Returns
@@ -844,11 +929,14 @@ def simulate_block(mixture, *, block, particles=DEFAULTS["particles"], replicas=
         ``relaxation_time``, ``wall_seconds``.
     """
     particles = _number(particles, "particles", lo=2, integer=True)
+    threads = threads_arg(threads)
     system, params, shears, layout = plan(
         mixture, particles=particles, replicas=replicas, seed=seed, shear=shear, duration=duration,
         burn_in=burn_in, h=h, estimator=estimator, thermostat=thermostat, bins=bins, measure=measure,
+        max_steps=max_steps,
     )
     a, b = _block_range(block, params["replicas"])
+    check_memory(system, b - a, layout["nbins"])
     cfg = _configs(system, params, shears[a:b], layout)
     state = new_state(system, b - a, params["seed"], layout["nbins"], first_replica=a)
     wall = _execute(system, params, layout, cfg, state, threads=threads, progress=False, checkpoint=None,

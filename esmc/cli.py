@@ -23,8 +23,10 @@ Exit status: 0 done; 2 bad input; 130 interrupted by SIGINT, 143 by SIGTERM
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import signal
 import sys
 import warnings
 
@@ -87,7 +89,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--measure", type=_names, default=None, metavar="NAMES",
                    help="diagnostics to measure, comma-separated among eta, pressure, zeta, gamma, c, literal "
                         "(default: all); the others are not computed")
-    s.add_argument("--threads", type=int, default=None, help="threads (default: all cores)")
+    s.add_argument("--threads", type=int, default=None,
+                   help="threads, from 1 to the number of cores numba may use (default: all of them)")
+    s.add_argument("--max-steps", type=int, default=None,
+                   help="most steps (duration / time step) a run may plan (default 1e7; a larger plan is refused "
+                        "with the valid range of --time-step)")
     o = r.add_argument_group("output and checkpoints")
     o.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     o.add_argument("--out", default=None, help="write results and time series to this .npz")
@@ -95,8 +101,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="checkpoint file (default: OUT with .ckpt.npz, or .esmc_checkpoints/run-<hash>.ckpt.npz)")
     o.add_argument("--checkpoint-every", type=float, default=30.0, help="seconds between checkpoints (default 30)")
     o.add_argument("--resume", action="store_true", help="continue from the checkpoint if there is one")
+    o.add_argument("--overwrite", action="store_true",
+                   help="replace an existing --out file and start afresh over an existing checkpoint (without it "
+                        "and without --resume, existing files are refused, never overwritten)")
     o.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after the run")
-    o.add_argument("--no-progress", action="store_true", help="no progress bar")
+    o.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="progress bar on stderr (default: only when stderr is a terminal)")
+    o.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
     o.add_argument("--no-theory", action="store_true", help="do not compute the theory's values")
     _sweep_parser(sub)
     return p
@@ -132,6 +143,8 @@ def _sweep_parser(sub):
     s.add_argument("--seed", type=int, default=None, help="sweep seed (default 1); point seeds derive from it")
     s.add_argument("--replicas-per-task", type=int, default=None,
                    help="replicas per task (default: all replicas of a point in one task)")
+    s.add_argument("--max-steps", type=int, default=None,
+                   help="most steps (duration / time step) a point may plan (default 1e7)")
     s.add_argument("--no-theory", action="store_true", help="no theory columns")
     r = w.add_argument_group("output and where it runs")
     r.add_argument("--out", default=None, help="output CSV (default esmc-sweep.csv)")
@@ -147,12 +160,19 @@ def _sweep_parser(sub):
 _SWEEP_EXTRA = ("shear", "particles", "duration", "replicas", "burn_in", "h")
 
 
+def _positive_or_none(value, flag):
+    if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
+        raise ValueError(f"{flag} must be an integer >= 1; got {value!r}")
+    return value
+
+
 def sweep(args) -> int:
     from pathlib import Path
 
     from granvisc import runner
     from granvisc.sweep import SHORTHAND, SpecError, grid_points, load_spec, merge_mixture, parse_param
 
+    from ._io import OutputError, OutputLock, check_writable
     from .sweep import assemble, point_tasks, settings_from_spec, DEFAULT_SETTINGS
 
     spec = load_spec(args.spec) if args.spec else {}
@@ -169,38 +189,63 @@ def sweep(args) -> int:
     for p in points:
         for k in ("particles", "replicas"):
             if k in p:
-                if float(p[k]) != int(p[k]):
-                    raise ValueError(f"{k} must be an integer; got {p[k]!r}")
-                p[k] = int(p[k])
+                v = p[k]
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer():
+                    raise ValueError(f"{k} must be an integer; got {v!r}")
+                p[k] = int(v)
     sim, opts = settings_from_spec(spec.get("esmc", {}))
     for k in ("particles", "replicas", "duration", "burn_in", "h", "shear", "measure"):
         if getattr(args, k) is not None:
             sim[k] = getattr(args, k)
     settings = {**DEFAULT_SETTINGS, **sim}
     seed = args.seed if args.seed is not None else spec.get("seed", 1)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+        raise ValueError(f"seed must be an integer in [0, 2**63); got {seed!r}")
     per_task = args.replicas_per_task if args.replicas_per_task is not None else opts.get("replicas_per_task")
-    theory = not args.no_theory and bool(opts.get("theory", True))
+    theory = not args.no_theory and opts.get("theory", True)
     run_opts = spec.get("run", {})
+    workers = _positive_or_none(args.workers if args.workers is not None else run_opts.get("workers"), "--workers")
+    dask_local = _positive_or_none(args.dask_local if args.dask_local is not None else run_opts.get("dask_local"),
+                                   "--dask-local")
+    _positive_or_none(args.max_steps, "--max-steps")
     out = Path(args.out or spec.get("out", "esmc-sweep.csv"))
     results = Path(args.results or run_opts.get("results", str(out) + ".parts"))
 
     info, seen, tasks = [], set(), []
     for p in points:
-        key, pseed, mix_kw, psim, ptasks = point_tasks(p, settings, seed, per_task)
+        key, pseed, mix_kw, psim, ptasks = point_tasks(p, settings, seed, per_task, max_steps=args.max_steps)
         if key not in seen:
             seen.add(key)
             info.append((key, pseed, mix_kw, psim, ptasks))
             tasks.extend(ptasks)
-    store = runner.ResultStore(results)
-    stats = runner.run_tasks(
-        tasks, store,
-        workers=args.workers if args.workers is not None else run_opts.get("workers"),
-        scheduler=args.scheduler or run_opts.get("scheduler"),
-        dask_local=args.dask_local if args.dask_local is not None else run_opts.get("dask_local"),
-        progress=args.progress, desc="esmc sweep",
-    )
-    table, _ = assemble(info, store, sweep_seed=seed, theory=theory)
-    files = runner.write_table(table, out)
+    # every output is checked before anything runs
+    check_writable(out, "--out")
+    try:
+        import pyarrow  # noqa: F401 - write_table also writes Parquet then
+
+        check_writable(out.with_suffix(".parquet"), "--out (its .parquet)")
+    except ImportError:
+        pass
+    if results.exists() and not results.is_dir():
+        raise OutputError(f"--results {results} is not a directory")
+    check_writable(results / "probe", "--results", create_dirs=True)
+    if results.resolve() == out.resolve():
+        raise OutputError(f"--out and --results are the same path ({out})")
+    with OutputLock(out, "--out"):
+        store = runner.ResultStore(results)
+        try:
+            stats = runner.run_tasks(
+                tasks, store, workers=workers, scheduler=args.scheduler or run_opts.get("scheduler"),
+                dask_local=dask_local, progress=args.progress, desc="esmc sweep",
+            )
+        except KeyboardInterrupt as exc:
+            done = sum(1 for t in tasks if store.has(t.key))
+            kind = "SIGTERM" if isinstance(exc, Interrupted) else "interrupted"
+            print(f"esmc: {kind}; {done} of {len(tasks)} replica blocks are kept in {results}: rerun the same "
+                  "command to compute only the missing ones", file=sys.stderr)
+            return _exit_code(exc)
+        table, _ = assemble(info, store, sweep_seed=seed, theory=theory)
+        files = runner.write_table(table, out)
     print(f"wrote {len(info)} points to " + " and ".join(str(f) for f in files)
           + f"; {stats.computed} replica blocks computed, {stats.reused} reused (results in {results}), "
             f"{stats.backend}, {stats.wall_seconds:.1f} s")
@@ -261,7 +306,8 @@ def _report(res) -> str:
 
 
 def save_npz(path, res) -> None:
-    """Results (JSON summary) and time series in one ``.npz``, written atomically."""
+    """Results (JSON summary) and time series in one ``.npz``, written atomically (temp file, fsync, rename)."""
+    path = os.fspath(path)
     tmp = f"{path}.tmp-{os.getpid()}"
     arrays = {f"series_{k}": np.asarray(v) for k, v in res.series.items()}
     arrays.update({f"replica_{k}": np.asarray(v) for k, v in res.replica_values.items()})
@@ -274,13 +320,68 @@ def save_npz(path, res) -> None:
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+    try:  # make the rename durable
+        fd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError:  # pragma: no cover
+        pass
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGTERM, turned into an exception in the main thread (handled like Ctrl-C)."""
+
+    signame = "SIGTERM"
+
+
+@contextlib.contextmanager
+def _sigterm_as_keyboard_interrupt():
+    """SIGTERM raises :class:`Interrupted` in the main thread while the block runs (SIGINT raises KeyboardInterrupt)."""
+    def handler(signum, frame):
+        raise Interrupted()
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread (an embedding program): leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _exit_code(exc) -> int:
+    return 143 if isinstance(exc, Interrupted) or str(exc).startswith("SIGTERM") else 130
+
+
+def _checkpoint_path(args, kwargs, mix):
+    """The checkpoint file this run will use (the default one depends on the run's parameters)."""
+    from . import api as _sim
+
+    if args.checkpoint is not None:
+        return args.checkpoint
+    if args.out is not None:
+        base = args.out[:-4] if args.out.endswith(".npz") else args.out
+        return base + ".ckpt.npz"
+    plan_kw = {k: kwargs[k] for k in ("particles", "replicas", "seed", "shear", "duration", "burn_in", "h",
+                                      "estimator", "measure", "max_steps")}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # simulate issues them, once
+        _, params, _, _ = _sim.plan(mix, thermostat=True, **plan_kw)
+    return _sim.default_checkpoint_path(params)
 
 
 def run(args) -> int:
     from . import api as _sim
-    from .api import SimulationInterrupted
+    from . import checkpoint as _ckpt
+    from ._io import OutputError, OutputLock, check_writable
 
+    threads = _sim.threads_arg(args.threads)
     mix = _mixture(args)
+    progress = sys.stderr.isatty() if args.progress is None else bool(args.progress)
     kwargs = dict(
         particles=SHORT["particles"] if args.particles is None else args.particles,
         replicas=SHORT["replicas"] if args.replicas is None else args.replicas,
@@ -291,53 +392,114 @@ def run(args) -> int:
         h=args.h,
         estimator=args.estimator,
         measure=args.measure,
-        threads=args.threads,
-        progress=not args.no_progress,
-        checkpoint_every=args.checkpoint_every,
-        resume=args.resume,
-        keep_checkpoint=True,  # removed below, once the outputs are written
-        theory=not args.no_theory,
+        max_steps=args.max_steps,
     )
-    if args.checkpoint is not None:
-        ckpt = args.checkpoint
-    elif args.out is not None:
-        base = args.out[:-4] if args.out.endswith(".npz") else args.out
-        ckpt = base + ".ckpt.npz"
-    else:
-        ckpt = "auto"
+    ckpt = _checkpoint_path(args, kwargs, mix)  # also validates every run parameter, before anything is written
+    # every output is checked before the simulation: an unwritable one is an error now, not after the run
+    if args.out is not None:
+        check_writable(args.out, "--out")
+        if os.path.abspath(args.out) == os.path.abspath(ckpt):
+            raise OutputError(f"--out and --checkpoint are the same file ({args.out})")
+    ckpt_dir = os.path.dirname(os.path.abspath(ckpt))
+    made_dir = not os.path.isdir(ckpt_dir)
+    check_writable(ckpt, "--checkpoint", create_dirs=True)
+    locks = []
     try:
-        res = _sim.simulate(mix, checkpoint=ckpt, **kwargs)
+        if made_dir:
+            os.makedirs(ckpt_dir, exist_ok=True)  # for the lock file; removed again below when empty
+        for path, what in ((args.out, "--out"), (ckpt, "checkpoint")):
+            if path is not None:
+                locks.append(OutputLock(path, what).acquire())
+        # under the locks: nothing that exists is replaced without --resume or --overwrite
+        have_ckpt = os.path.exists(ckpt)
+        if have_ckpt and not args.resume and not args.overwrite:
+            raise OutputError(
+                f"checkpoint {ckpt} exists (an earlier run of these parameters was interrupted): pass --resume to "
+                "continue it, or --overwrite to start afresh and replace it"
+            )
+        if args.out is not None and os.path.exists(args.out) and not args.overwrite and not (args.resume and have_ckpt):
+            raise OutputError(f"--out {args.out} exists: pass --overwrite to replace it (or choose another file)")
+        return _run_locked(args, mix, kwargs, ckpt, threads, progress, made_dir)
+    finally:
+        for lock in reversed(locks):
+            lock.release()
+        if made_dir:
+            with contextlib.suppress(OSError):
+                os.rmdir(ckpt_dir)  # only if empty: a kept checkpoint keeps it
+
+
+def _run_locked(args, mix, kwargs, ckpt, threads, progress, made_dir) -> int:
+    from . import api as _sim
+    from . import checkpoint as _ckpt
+    from .api import SimulationInterrupted
+
+    started = False
+    try:
+        started = True
+        res = _sim.simulate(
+            mix, checkpoint=ckpt, threads=threads, progress=progress, checkpoint_every=args.checkpoint_every,
+            resume=args.resume, keep_checkpoint=True,  # removed below, once the outputs are written
+            theory=not args.no_theory, **kwargs,
+        )
+        if args.out is not None:
+            save_npz(args.out, res)
+        text = json.dumps(res.to_dict(), sort_keys=True) if args.json else _report(res)
     except SimulationInterrupted as exc:
         print(f"esmc: {exc}; rerun the same command with --resume to continue", file=sys.stderr)
-        return 143 if str(exc).startswith("SIGTERM") else 130
-    except KeyboardInterrupt:
-        print("esmc: interrupted before the run started; nothing to save", file=sys.stderr)
-        return 130
-    if args.out is not None:
-        save_npz(args.out, res)
-    if args.json:
-        print(json.dumps(res.to_dict(), sort_keys=True))
-    else:
-        print(_report(res))
-    sys.stdout.flush()
-    if not args.keep_checkpoint and res.checkpoint and os.path.exists(res.checkpoint):
-        os.unlink(res.checkpoint)
+        return _exit_code(exc)
+    except KeyboardInterrupt as exc:
+        kind = "SIGTERM" if isinstance(exc, Interrupted) else "interrupted"
+        if started and os.path.exists(ckpt):
+            print(f"esmc: {kind}; the state is kept in {ckpt}: rerun the same command with --resume to finish "
+                  "(the results were not written)", file=sys.stderr)
+        else:
+            print(f"esmc: {kind} before the run started; nothing to save", file=sys.stderr)
+        return _exit_code(exc)
+    try:
+        print(text)
+        sys.stdout.flush()
+    except OSError as exc:  # stdout closed or full: the outputs on disk are complete
+        kept = f"; the results are in {args.out}" if args.out else f"; the state is kept in {ckpt} (--resume)"
+        print(f"esmc: error: cannot write to stdout: {exc.strerror or exc}{kept}", file=sys.stderr)
+        with contextlib.suppress(OSError):
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - so that the interpreter's final flush is quiet
+        return 2
+    if not args.keep_checkpoint:
+        _ckpt.remove(ckpt, remove_dir=False)
     return 0
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    with warnings.catch_warnings():
-        warnings.simplefilter("default")
-        try:
-            if args.command == "run":
-                return run(args)
-            if args.command == "sweep":
-                return sweep(args)
-        except ValueError as exc:
-            print(f"esmc: error: {exc}", file=sys.stderr)
-            return 2
+    from ._io import one_line
+
+    try:
+        with _sigterm_as_keyboard_interrupt():
+            parser = build_parser()
+            args = parser.parse_args(argv)
+            with warnings.catch_warnings():
+                warnings.simplefilter("default")
+                try:
+                    if args.command == "run":
+                        return run(args)
+                    if args.command == "sweep":
+                        return sweep(args)
+                except ValueError as exc:  # bad input (CheckpointError, OutputError, SpecError too)
+                    print(f"esmc: error: {one_line(exc)}", file=sys.stderr)
+                    return 2
+                except MemoryError:
+                    print("esmc: error: out of memory (lower particles, replicas or bins)", file=sys.stderr)
+                    return 2
+                except OSError as exc:  # a file that became unwritable during the run
+                    where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+                    print(f"esmc: error: cannot write{where}: {exc.strerror or one_line(exc)}", file=sys.stderr)
+                    return 2
+                except RuntimeError as exc:  # non-finite results: never returned silently
+                    print(f"esmc: error: {one_line(exc)}", file=sys.stderr)
+                    return 1
+    except KeyboardInterrupt as exc:
+        kind = "SIGTERM" if isinstance(exc, Interrupted) else "interrupted"
+        print(f"esmc: {kind}; nothing was running yet", file=sys.stderr)
+        return _exit_code(exc)
     return 0  # pragma: no cover
 
 

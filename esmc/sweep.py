@@ -57,6 +57,7 @@ import numpy as np
 from granvisc import runner as _runner
 
 from . import api as _api
+from ._io import strict_bool
 
 __all__ = ["esmc_sweep", "SETTINGS", "MIXTURE_KEYS", "point_key", "point_keys", "point_tasks", "assemble",
            "DEFAULT_SETTINGS"]
@@ -76,11 +77,31 @@ DEFAULT_SETTINGS = dict(
 SWEEP_OPTIONS = ("replicas_per_task", "theory")
 
 
+def _real(v, name):
+    if isinstance(v, (bool, np.bool_, str, bytes)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} must be a number; got {v!r}")
+    return v
+
+
+def _check_mixture_value(k, v):
+    """Numbers where numbers are meant (a string "0.2" or a bool is an error naming the parameter)."""
+    if k == "contact":
+        return
+    if k in ("masses", "diameters", "fractions"):
+        if isinstance(v, (str, bytes)) or not hasattr(v, "__len__"):
+            raise ValueError(f"{k} must be a list of numbers; got {v!r}")
+        for i, x in enumerate(v):
+            _real(x, f"{k}[{i}]")
+    else:
+        _real(v, k)
+
+
 def _split(point: dict, settings: dict):
     """A point -> (mixture kwargs, simulation settings)."""
     mix, sim = {}, dict(settings)
     for k, v in point.items():
         if k in MIXTURE_KEYS:
+            _check_mixture_value(k, v)
             mix[k] = v
         elif k in PER_POINT:
             sim[k] = v
@@ -91,6 +112,13 @@ def _split(point: dict, settings: dict):
             )
     if "measure" in sim and sim["measure"] is not None and not isinstance(sim["measure"], str):
         sim["measure"] = list(sim["measure"])
+    for k in ("phi", "alpha"):
+        if k not in mix:
+            raise ValueError(
+                f"a sweep point has no {k}: give --{k}, {k} in the spec's [mixture], or sweep it (--param {k}=...)"
+            )
+    if "thermostat" in sim:
+        sim["thermostat"] = strict_bool(sim["thermostat"], "thermostat")
     return mix, sim
 
 
@@ -126,7 +154,7 @@ def _cost(mixture, sim, nrep):
     return float(sim["particles"]) * nrep * float(sim["duration"]) * float(np.mean(system.collision_frequency()))
 
 
-def point_tasks(point: dict, settings: dict, sweep_seed: int, replicas_per_task=None):
+def point_tasks(point: dict, settings: dict, sweep_seed: int, replicas_per_task=None, max_steps=None):
     """The tasks (replica blocks) of one point; returns ``(key, seed, mixture kwargs, settings, tasks)``.
 
     The point's inputs are validated here, in the process that drives the sweep
@@ -136,32 +164,34 @@ def point_tasks(point: dict, settings: dict, sweep_seed: int, replicas_per_task=
     mixture = _mixture(mix_kw)
     _api.plan(mixture, particles=sim["particles"], replicas=sim["replicas"], seed=0, shear=sim["shear"],
               duration=sim["duration"], burn_in=sim["burn_in"], h=sim["h"], estimator=sim["estimator"],
-              thermostat=sim["thermostat"], bins=sim["bins"], measure=sim["measure"])
+              thermostat=sim["thermostat"], bins=sim["bins"], measure=sim["measure"], max_steps=max_steps)
     key = point_key(mixture, sim)
     seed = _runner.derive_seed(sweep_seed, key)
     R = int(sim["replicas"])
-    k = R if replicas_per_task is None else int(replicas_per_task)
-    if k < 1:
+    if replicas_per_task is not None and (isinstance(replicas_per_task, bool) or not isinstance(
+            replicas_per_task, (int, np.integer)) or replicas_per_task < 1):
         raise ValueError(f"replicas_per_task must be an integer >= 1; got {replicas_per_task!r}")
+    k = R if replicas_per_task is None else int(replicas_per_task)
+    extra = {} if max_steps is None else {"max_steps": int(max_steps)}  # not part of the keys: it changes no number
     tasks = []
     for a in range(0, R, k):
         b = min(a + k, R)
         tasks.append(_runner.Task(
             key=_runner.key_of({"point": key, "seed": seed, "block": [a, b]}),
             func="esmc.sweep:_run_block",
-            args={"mixture": mix_kw, "settings": sim, "seed": seed, "block": [a, b]},
+            args={"mixture": mix_kw, "settings": sim, "seed": seed, "block": [a, b], **extra},
             cost=_cost(mixture, sim, b - a),
             weight=(b - a) / R,
         ))
     return key, seed, mix_kw, sim, tasks
 
 
-def _run_block(mixture, settings, seed, block):
+def _run_block(mixture, settings, seed, block, max_steps=None):
     """Worker side: one replica block (inputs were validated, and warned about, by the client)."""
     mix = _mixture(mixture)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", _api.EsmcWarning)
-        return _api.simulate_block(mix, block=block, seed=seed, **settings)
+        return _api.simulate_block(mix, block=block, seed=seed, max_steps=max_steps, **settings)
 
 
 def _err(x):
@@ -321,9 +351,9 @@ def settings_from_spec(table: dict) -> tuple[dict, dict]:
     sim, opts = {}, {}
     for k, v in table.items():
         if k in SETTINGS:
-            sim[k] = v
+            sim[k] = strict_bool(v, f"[esmc] {k}") if k == "thermostat" else v
         elif k in SWEEP_OPTIONS:
-            opts[k] = v
+            opts[k] = strict_bool(v, f"[esmc] {k}") if k == "theory" else v
         else:
             raise ValueError(f"unknown [esmc] entry {k!r}; allowed: {', '.join(SETTINGS + SWEEP_OPTIONS)}")
     return sim, opts
