@@ -8,9 +8,8 @@
   a run writes ``PATH``; a second writer is refused at once.  The kernel drops
   the lock when the process dies (even by ``kill -9``), so there are no stale
   locks to clean up by hand.
-* :func:`strict_bool` reads true/false/yes/no/1/0 (any case) and nothing else.
-  (granvisc is getting a shared helper of the same meaning; this is esmc's
-  private one until then.)
+* :func:`strict_bool` reads true/false/yes/no/1/0 (any case) and nothing else
+  (granvisc's shared :func:`granvisc.validate.strict_bool` where available).
 """
 
 from __future__ import annotations
@@ -167,7 +166,17 @@ _FALSE = ("false", "no", "0")
 
 
 def strict_bool(value, name: str) -> bool:
-    """``value`` as a bool: a bool, 0/1, or true/false/yes/no/1/0 in any case; else ValueError naming ``name``."""
+    """``value`` as a bool: a bool, 0/1, or true/false/yes/no/1/0 in any case; else ValueError naming ``name``.
+
+    Uses granvisc's shared helper (:func:`granvisc.validate.strict_bool`, which also reads on/off)
+    where this granvisc has it.
+    """
+    try:
+        from granvisc.validate import strict_bool as shared
+    except ImportError:  # an older granvisc: esmc's own, same meaning
+        shared = None
+    if shared is not None:
+        return shared(value, name)
     if isinstance(value, bool):
         return value
     if type(value).__name__ == "bool_":  # numpy.bool_

@@ -240,7 +240,7 @@ def sweep(args) -> int:
             )
         except KeyboardInterrupt as exc:
             done = sum(1 for t in tasks if store.has(t.key))
-            kind = "SIGTERM" if isinstance(exc, Interrupted) else "interrupted"
+            kind = _kind(exc)
             print(f"esmc: {kind}; {done} of {len(tasks)} replica blocks are kept in {results}: rerun the same "
                   "command to compute only the missing ones", file=sys.stderr)
             return _exit_code(exc)
@@ -353,8 +353,17 @@ def _sigterm_as_keyboard_interrupt():
         signal.signal(signal.SIGTERM, old)
 
 
+def _is_sigterm(exc) -> bool:
+    return (isinstance(exc, Interrupted) or getattr(exc, "signum", None) == signal.SIGTERM
+            or str(exc).startswith("SIGTERM"))
+
+
 def _exit_code(exc) -> int:
-    return 143 if isinstance(exc, Interrupted) or str(exc).startswith("SIGTERM") else 130
+    return 143 if _is_sigterm(exc) else 130
+
+
+def _kind(exc) -> str:
+    return "SIGTERM" if _is_sigterm(exc) else "interrupted"
 
 
 def _checkpoint_path(args, kwargs, mix):
@@ -448,7 +457,7 @@ def _run_locked(args, mix, kwargs, ckpt, threads, progress, made_dir) -> int:
         print(f"esmc: {exc}; rerun the same command with --resume to continue", file=sys.stderr)
         return _exit_code(exc)
     except KeyboardInterrupt as exc:
-        kind = "SIGTERM" if isinstance(exc, Interrupted) else "interrupted"
+        kind = _kind(exc)
         if started and os.path.exists(ckpt):
             print(f"esmc: {kind}; the state is kept in {ckpt}: rerun the same command with --resume to finish "
                   "(the results were not written)", file=sys.stderr)
@@ -497,7 +506,7 @@ def main(argv=None) -> int:
                     print(f"esmc: error: {one_line(exc)}", file=sys.stderr)
                     return 1
     except KeyboardInterrupt as exc:
-        kind = "SIGTERM" if isinstance(exc, Interrupted) else "interrupted"
+        kind = _kind(exc)
         print(f"esmc: {kind}; nothing was running yet", file=sys.stderr)
         return _exit_code(exc)
     return 0  # pragma: no cover
