@@ -13,6 +13,26 @@ def cs_chi(phi):
     return (1 - phi / 2) / (1 - phi) ** 3
 
 
+def chi_51(phi, x, d):
+    """(51) for any number of species, transcribed from the paper (not granvisc.contact).
+
+    chi_ij = 1/(1-phi) + (3/2) beta/(1-phi)^2 sigma_i sigma_j/sigma_ij
+             + (1/2) beta^2/(1-phi)^3 (sigma_i sigma_j/sigma_ij)^2,  beta = (pi/6) sum_k n_k sigma_k^2,
+    with n = phi / ((pi/6) sum_k x_k sigma_k^3) and sigma_ij the arithmetic mean (sigma_i + sigma_j)/2.
+    """
+    x = np.asarray(x, float)
+    d = np.asarray(d, float)
+    n = phi / (np.pi / 6 * np.sum(x * d**3))
+    beta = np.pi / 6 * np.sum(n * x * d**2)
+    s = len(d)
+    chi = np.empty((s, s))
+    for i in range(s):
+        for j in range(s):
+            q = d[i] * d[j] / ((d[i] + d[j]) / 2)
+            chi[i, j] = 1 / (1 - phi) + 1.5 * beta / (1 - phi) ** 2 * q + 0.5 * beta**2 / (1 - phi) ** 3 * q**2
+    return chi
+
+
 def one_species(alpha, phi, thermostat="driven", cumulants=True):
     """(55)-(59) and (36) for one species in the reduced units (60)-(61) (v0 = sqrt(4T/m)).
 
