@@ -4,7 +4,9 @@ Same equations as the kernel (homogeneous state (35) with the fourth-moment
 equations, (46), (50), (36)), but every number is an mpmath float with 50
 digits, the root is found by a bounded Newton iteration (`_newton`) from the float solution, and the
 pair terms come from ``granvisc._generated.pairs_mp`` (the same SymPy
-expressions as the float code, printed with exact rational constants).  The
+expressions as the float code, printed with exact rational constants).  The contact
+values are not the library's: for the default model they are (51) as transcribed here
+(`contact_51`), so a wrong chi_ij in granvisc.contact shows as a difference.  The
 difference between this and the float kernel is rounding error of the float
 evaluation, which is what the stress tests bound.
 """
@@ -14,6 +16,20 @@ import mpmath
 from granvisc._generated import pairs_mp as Q
 
 DPS = 50
+
+
+def contact_51(phi, x, d):
+    """(51) at DPS digits, transcribed from the paper (not from granvisc.contact):
+    chi_ij = 1/(1-phi) + (3/2) beta/(1-phi)^2 q + (1/2) beta^2/(1-phi)^3 q^2, q = sigma_i sigma_j/sigma_ij,
+    sigma_ij = (sigma_i + sigma_j)/2, beta = (pi/6) sum_k n_k sigma_k^2 = phi sum x sigma^2 / sum x sigma^3."""
+    s = len(x)
+    beta = phi * mpmath.fsum(x[k] * d[k] ** 2 for k in range(s)) / mpmath.fsum(x[k] * d[k] ** 3 for k in range(s))
+    out = [[None] * s for _ in range(s)]
+    for i in range(s):
+        for j in range(s):
+            q = d[i] * d[j] / ((d[i] + d[j]) / 2)
+            out[i][j] = 1 / (1 - phi) + mpmath.mpf(3) / 2 * beta * q / (1 - phi) ** 2 + beta**2 * q**2 / (2 * (1 - phi) ** 3)
+    return out
 
 
 def _state(logt, m, x, sig, chi, alpha, cumulants):
@@ -101,10 +117,11 @@ def solve(mix_point, r_float, thermostat="driven", cumulants=True):
         m = [mp(float(v)) for v in mix_point.masses.reshape(s)]
         x = [mp(float(v)) for v in mix_point.fractions.reshape(s)]
         d = [mp(float(v)) for v in mix_point.diameters.reshape(s)]
-        chi = [[mp(float(v)) for v in row] for row in mix_point.chi.reshape(s, s)]
         alpha = [[mp(float(v)) for v in row] for row in mix_point.alpha_ij.reshape(s, s)]
         phi = mp(float(mix_point.phi.reshape(-1)[0]))
         sig = [[(d[i] + d[j]) / 2 for j in range(s)] for i in range(s)]
+        chi = contact_51(phi, x, d) if getattr(mix_point.contact_model, "__name__", "") == "carnahan_starling" else \
+            [[mp(float(v)) for v in row] for row in mix_point.chi.reshape(s, s)]
         n = phi / (mpmath.pi / 6 * mpmath.fsum(x[k] * d[k] ** 3 for k in range(s)))
         kappa = 1 if thermostat == "driven" else 0
         g0 = [mp(float(v)) for v in r_float]

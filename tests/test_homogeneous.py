@@ -8,6 +8,8 @@ from hypothesis import strategies as st
 import granvisc as gv
 from granvisc._generated import pairs as P
 
+import _cubature as C
+
 
 def _partial_rates_and_residuals(mix, r):
     """zeta_i and the cumulant-equation residuals recomputed from the returned gamma, c (per unit n)."""
@@ -86,10 +88,44 @@ def test_equal_sizes_temperature_ratio_does_not_depend_on_density(mr, x1, alpha,
     np.testing.assert_allclose(r.c, r0.c, rtol=1e-10, atol=1e-13)
 
 
-def test_reference_point_against_an_independent_solver():
-    """Fig. 5's mixture at alpha = 0.9: T1/T2 from an independent implementation (a separate SymPy
-    derivation and scipy root-finder written for this project's literature note, not sharing code
-    with granvisc): 1.156641 without and 1.150634 with the cumulants (quoted to 7 digits)."""
+# Independent references: the cubature of the defining integrals (tests/_cubature.py, written from
+# the paper, not from derivations/) with its own root search and the independent (51).  The
+# cubature is exact to rounding and its root is solved to 1e-14, so 1e-10 is a wide margin over
+# both routes' rounding (measured agreement ~1e-14).
+IND = 1e-10
+
+
+@pytest.mark.parametrize("cumulants", [False, True])
+def test_reference_point_against_an_independent_solver(cumulants):
+    """Fig. 5's mixture at alpha = 0.9 (m1/m2 = 4, equal sizes, x1 = 1/2, phi = 0.2): T1/T2 against the
+    cubature route.  The 7-digit values once quoted here "from an independent implementation" that is
+    not in the repository, 1.156641 (Maxwellian) and 1.150634 (with cumulants), are what this route
+    gives (it reproduces them, so they now have a source)."""
     mix = gv.Mixture(mass_ratio=4, size_ratio=1, x1=0.5, phi=0.2, alpha=0.9)
-    assert float(gv.homogeneous_state(mix, cumulants=False).temperature_ratio) == pytest.approx(1.156641, abs=6e-7)
-    assert float(gv.homogeneous_state(mix).temperature_ratio) == pytest.approx(1.150634, abs=6e-7)
+    ref = C.solve_binary([4.0, 1.0], [1.0, 1.0], [0.5, 0.5], 0.2, np.full((2, 2), 0.9), cumulants=cumulants)
+    r = gv.homogeneous_state(mix, cumulants=cumulants)
+    assert float(r.temperature_ratio) == pytest.approx(ref["temperature_ratio"], rel=IND)
+    np.testing.assert_allclose(r.c, ref["c"], rtol=IND, atol=1e-14)
+    assert ref["temperature_ratio"] == pytest.approx(1.150634 if cumulants else 1.156641, abs=6e-7)
+
+
+# full symmetric alpha_ij with alpha_12 != alpha_11 != alpha_22, unequal masses and sizes
+NONUNIFORM = [
+    dict(m=[4.0, 1.0], d=[1.0, 1.0], x=[0.5, 0.5], phi=0.2, a=[[0.9, 0.6], [0.6, 0.75]]),
+    dict(m=[0.3, 1.0], d=[2.0, 1.0], x=[0.3, 0.7], phi=0.35, a=[[0.55, 0.95], [0.95, 0.8]]),
+    dict(m=[10.0, 1.0], d=[1.5, 1.0], x=[0.8, 0.2], phi=0.0, a=[[0.7, 0.85], [0.85, 0.4]]),
+]
+
+
+@pytest.mark.parametrize("k", range(len(NONUNIFORM)))
+def test_nonuniform_alpha_homogeneous_state_against_the_cubature(k):
+    """gamma_i, c_i, zeta* with a full alpha_ij matrix (the cross pair uses alpha_12, the self pairs
+    alpha_11, alpha_22) against the independent route."""
+    p = NONUNIFORM[k]
+    A = np.array(p["a"])
+    mix = gv.Mixture(masses=p["m"], diameters=p["d"], fractions=p["x"], phi=p["phi"], alpha_ij=A)
+    r = gv.homogeneous_state(mix)
+    ref = C.solve_binary(p["m"], p["d"], p["x"], p["phi"], A)
+    np.testing.assert_allclose(r.gamma, ref["gamma"], rtol=IND)
+    np.testing.assert_allclose(r.c, ref["c"], rtol=IND, atol=1e-14)
+    assert float(r.zeta) == pytest.approx(ref["zeta"], rel=IND)

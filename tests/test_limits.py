@@ -7,7 +7,8 @@ from hypothesis import strategies as st
 
 import granvisc as gv
 
-from _reference import elastic_binary, one_species
+import _cubature as C
+from _reference import chi_51, elastic_binary, one_species
 
 alphas = st.floats(0.05, 1.0)
 phis = st.floats(0.0, 0.5)
@@ -28,7 +29,7 @@ def test_elastic_limit_is_chapman_cowling(mr, sr, x1, phi):
         np.testing.assert_allclose(r.gamma, 1.0, rtol=0, atol=1e-12)
         np.testing.assert_allclose(r.c, 0.0, rtol=0, atol=1e-12)
         assert abs(float(r.zeta)) < 1e-13
-        ref = elastic_binary([mr, 1.0], [sr, 1.0], [x1, 1 - x1], phi, mix.chi)
+        ref = elastic_binary([mr, 1.0], [sr, 1.0], [x1, 1 - x1], phi, chi_51(phi, [x1, 1 - x1], [sr, 1.0]))
         assert float(r.eta) == pytest.approx(ref["eta"], rel=REL)
         assert float(r.eta_kinetic) == pytest.approx(ref["eta_kinetic"], rel=REL)
 
@@ -114,3 +115,43 @@ def test_tracer_limits_are_finite_and_continuous(x1):
     # the tracer carries no kinetic viscosity, the solvent all of it
     tracer = 0 if x1 == 0.0 else 1
     assert float(r0.eta_kinetic_species[tracer]) == 0.0
+
+
+# Partly elastic mixtures: a full alpha_ij matrix with only some pairs dissipative.  No printed limit
+# covers them; the reference is the independent cubature route (tests/_cubature.py, own root search,
+# own (46), (50), (36), chi from (51) as transcribed), exact to rounding: 1e-10 is a wide margin over
+# the ~1e-14 measured agreement of the two routes.
+PARTLY_ELASTIC = [
+    # elastic self collisions, inelastic cross collisions
+    dict(m=[4.0, 1.0], d=[1.2, 1.0], x=[0.4, 0.6], phi=0.25, a=[[1.0, 0.7], [0.7, 1.0]], thermostat="driven"),
+    # elastic cross collisions, inelastic (and different) self collisions
+    dict(m=[2.0, 1.0], d=[1.0, 2.0], x=[0.5, 0.5], phi=0.3, a=[[0.6, 1.0], [1.0, 0.85]], thermostat="free"),
+]
+
+
+@pytest.mark.parametrize("k", range(len(PARTLY_ELASTIC)))
+def test_partly_elastic_mixtures_against_the_cubature(k):
+    p = PARTLY_ELASTIC[k]
+    A = np.array(p["a"])
+    mix = gv.Mixture(masses=p["m"], diameters=p["d"], fractions=p["x"], phi=p["phi"], alpha_ij=A)
+    r = gv.shear_viscosity(mix, thermostat=p["thermostat"])
+    ref = C.solve_binary(p["m"], p["d"], p["x"], p["phi"], A, thermostat=p["thermostat"])
+    for key in KEYS:
+        assert float(getattr(r, key)) == pytest.approx(ref[key], rel=1e-10), key
+    np.testing.assert_allclose(r.gamma, ref["gamma"], rtol=1e-10)
+    np.testing.assert_allclose(r.c, ref["c"], rtol=1e-10, atol=1e-14)
+
+
+@pytest.mark.parametrize("k", range(3))
+def test_nonuniform_alpha_viscosity_against_the_cubature(k):
+    """eta*, eta_k*, eta_c*, zeta*, p* with alpha_12 != alpha_11 != alpha_22 against the cubature route."""
+    p = [dict(m=[4.0, 1.0], d=[1.0, 1.0], x=[0.5, 0.5], phi=0.2, a=[[0.9, 0.6], [0.6, 0.75]]),
+         dict(m=[0.3, 1.0], d=[2.0, 1.0], x=[0.3, 0.7], phi=0.35, a=[[0.55, 0.95], [0.95, 0.8]]),
+         dict(m=[1.0, 5.0], d=[0.7, 1.0], x=[0.6, 0.4], phi=0.15, a=[[0.8, 0.5], [0.5, 0.95]])][k]
+    A = np.array(p["a"])
+    mix = gv.Mixture(masses=p["m"], diameters=p["d"], fractions=p["x"], phi=p["phi"], alpha_ij=A)
+    for thermostat in ("driven", "free"):
+        r = gv.shear_viscosity(mix, thermostat=thermostat)
+        ref = C.solve_binary(p["m"], p["d"], p["x"], p["phi"], A, thermostat=thermostat)
+        for key in KEYS:
+            assert float(getattr(r, key)) == pytest.approx(ref[key], rel=1e-10), (thermostat, key)

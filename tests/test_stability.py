@@ -13,7 +13,7 @@ import warnings
 import _mp_reference as R
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import granvisc as gv
@@ -67,6 +67,36 @@ def test_binary_agrees_with_50_digits(alpha, mr, sr, x1, phi, thermostat, cumula
     mix = _quiet_mixture(mass_ratio=mr, size_ratio=sr, x1=x1, phi=phi, alpha=alpha)
     r = gv.shear_viscosity(mix, thermostat, cumulants, on_failure="nan", engine="python")
     assume(bool(r.ok))  # points without a solution: test_root_is_found_where_it_exists
+    _assert_matches_reference(mix, r)
+
+
+@settings(max_examples=25)  # each example is a 50-digit Newton solve (~0.1 s)
+@given(mr=st.floats(-2, 2).map(lambda e: 10**e), sr=st.floats(-0.7, 0.7).map(lambda e: 10**e),
+       x1=st.floats(0.01, 0.99), phi=phis, a=st.lists(st.floats(0.1, 1.0), min_size=3, max_size=3),
+       thermostat=st.sampled_from(["driven", "free"]))
+def test_binary_nonuniform_alpha_agrees_with_50_digits(mr, sr, x1, phi, a, thermostat):
+    """A full symmetric alpha_ij (alpha_11, alpha_22, alpha_12 drawn independently): the cross pair must
+    use alpha_12 and the self pairs their own (a scalar alpha cannot tell them apart)."""
+    A = np.array([[a[0], a[2]], [a[2], a[1]]])
+    mix = _quiet_mixture(masses=[mr, 1.0], diameters=[sr, 1.0], fractions=[x1, 1 - x1], phi=phi, alpha_ij=A)
+    r = gv.shear_viscosity(mix, thermostat, on_failure="nan", engine="python")
+    assume(bool(r.ok))
+    _assert_matches_reference(mix, r)
+
+
+@settings(max_examples=15)
+@given(data=st.data())
+def test_many_species_nonuniform_alpha_agree_with_50_digits(data):
+    s = 3
+    m = data.draw(st.lists(st.floats(-1, 1).map(lambda e: 10**e), min_size=s, max_size=s))
+    d = data.draw(st.lists(st.floats(-0.5, 0.5).map(lambda e: 10**e), min_size=s, max_size=s))
+    a = data.draw(st.lists(st.floats(0.3, 1.0), min_size=6, max_size=6))
+    A = np.empty((s, s))
+    A[np.triu_indices(s)] = a
+    A = np.triu(A) + np.triu(A, 1).T
+    mix = _quiet_mixture(masses=m, diameters=d, fractions=[0.3, 0.3, 0.4], phi=data.draw(st.floats(0, 0.4)), alpha_ij=A)
+    r = gv.shear_viscosity(mix, on_failure="nan", engine="python")
+    assume(bool(r.ok))
     _assert_matches_reference(mix, r)
 
 
