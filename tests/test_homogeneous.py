@@ -129,3 +129,14 @@ def test_nonuniform_alpha_homogeneous_state_against_the_cubature(k):
     np.testing.assert_allclose(r.gamma, ref["gamma"], rtol=IND)
     np.testing.assert_allclose(r.c, ref["c"], rtol=IND, atol=1e-14)
     assert float(r.zeta) == pytest.approx(ref["zeta"], rel=IND)
+
+
+def test_fig5_point_gammas_quoted_in_the_esmc_tests():
+    """test_esmc_validation.py justifies its gamma_i tolerance with gamma_1 = 1.1457 (Maxwellian) and
+    1.1422 (cumulants) at Fig. 5's point, alpha = 0.8: both from the independent cubature route, and the
+    library agrees with it."""
+    for cumulants, quoted in ((False, 1.1457), (True, 1.1422)):
+        ref = C.solve_binary([4.0, 1.0], [1.0, 1.0], [0.5, 0.5], 0.2, np.full((2, 2), 0.8), cumulants=cumulants)
+        assert ref["gamma"][0] == pytest.approx(quoted, abs=5e-5)  # quoted to 4 decimals
+        r = gv.homogeneous_state(gv.Mixture(mass_ratio=4, size_ratio=1, x1=0.5, phi=0.2, alpha=0.8), cumulants=cumulants)
+        assert float(r.gamma[0]) == pytest.approx(ref["gamma"][0], rel=IND)
