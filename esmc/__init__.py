@@ -18,8 +18,23 @@ points x replica blocks on the local cores or a Dask cluster), :mod:`esmc.cli`
 (``esmc run``, ``esmc sweep``).
 """
 
-from .api import DEFAULTS, SimulationInterrupted, SimulationResult, simulate
-from .state import EsmcWarning
-from .checkpoint import CheckpointError
-
 __all__ = ["simulate", "SimulationResult", "SimulationInterrupted", "EsmcWarning", "CheckpointError", "DEFAULTS"]
+
+# Imported on first use (PEP 562), so that ``esmc run`` installs its Ctrl-C/SIGTERM handling before
+# numpy and numba load (an interrupt during those imports is then one line, not a traceback).
+_LAZY = {"simulate": "api", "SimulationResult": "api", "SimulationInterrupted": "api", "DEFAULTS": "api",
+         "EsmcWarning": "state", "CheckpointError": "checkpoint"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'esmc' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

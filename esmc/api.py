@@ -777,8 +777,6 @@ def simulate(
         checkpoint = default_checkpoint_path(params)
     if checkpoint is not None:
         checkpoint = os.fspath(checkpoint)
-    # the folder of the checkpoint is made by the first save; removed again with the checkpoint if made here
-    made_dir = checkpoint is not None and not os.path.isdir(os.path.dirname(os.path.abspath(checkpoint)))
     cfg = _configs(system, params, shears, layout)
 
     state = None
@@ -796,7 +794,7 @@ def simulate(
     result = _assemble(mixture, system, params, shears, layout, state, wall, theory)
     result.checkpoint = checkpoint
     if checkpoint is not None and not keep_checkpoint:
-        _ckpt.remove(checkpoint, remove_dir=made_dir)
+        _ckpt.remove(checkpoint)  # and its folder, if esmc made it and it is empty now
     return result
 
 

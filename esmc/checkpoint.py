@@ -36,7 +36,7 @@ def save(path: str, state: State, meta: dict) -> None:
     """Write ``state`` and ``meta`` to ``path`` atomically."""
     path = os.fspath(path)
     directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
+    make_dir(directory)
     tmp = f"{path}.tmp-{os.getpid()}"
     payload = {"format": FORMAT, **meta}
     try:
@@ -58,18 +58,39 @@ def save(path: str, state: State, meta: dict) -> None:
         pass
 
 
-def remove(path: str, *, remove_dir: bool = False) -> None:
-    """Remove the checkpoint ``path`` (if there); with ``remove_dir``, also its folder if that is now empty."""
+#: A folder esmc made for checkpoints holds this (empty) file, so that esmc removes the folder when its
+#: last checkpoint goes (in any later process), and never a folder it did not make.
+MARKER = ".esmc-made"
+
+
+def make_dir(directory: str) -> None:
+    """Create ``directory`` (and parents) for checkpoints, marked as esmc's, unless it exists."""
+    directory = os.fspath(directory)
+    if os.path.isdir(directory):
+        return
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, MARKER), "wb"):
+        pass
+
+
+def tidy_dir(directory: str) -> None:
+    """Remove ``directory`` if esmc made it (:data:`MARKER`) and nothing else is left in it."""
+    try:
+        if sorted(os.listdir(directory)) == [MARKER]:
+            os.unlink(os.path.join(directory, MARKER))
+            os.rmdir(directory)
+    except OSError:  # gone, not ours, or another run wrote into it meanwhile
+        pass
+
+
+def remove(path: str) -> None:
+    """Remove the checkpoint ``path`` (if there), and its folder if esmc made it and it is now empty."""
     path = os.fspath(path)
     try:
         os.unlink(path)
     except FileNotFoundError:
         pass
-    if remove_dir:
-        try:
-            os.rmdir(os.path.dirname(os.path.abspath(path)))
-        except OSError:  # not empty (another run's checkpoint), or gone
-            pass
+    tidy_dir(os.path.dirname(os.path.abspath(path)))
 
 
 #: dtype of each state array.

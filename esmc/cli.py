@@ -30,8 +30,6 @@ import signal
 import sys
 import warnings
 
-import numpy as np
-
 #: Parameters of the short default case of ``esmc run`` (a few seconds on 2 cores).
 SHORT = dict(particles=5000, replicas=4, duration=20.0)
 
@@ -270,6 +268,8 @@ def _mixture(args):
 
 
 def _fmt(v, se=None):
+    import numpy as np
+
     if v is None:
         return "-"
     if se is None or not np.isfinite(se):
@@ -307,6 +307,8 @@ def _report(res) -> str:
 
 def save_npz(path, res) -> None:
     """Results (JSON summary) and time series in one ``.npz``, written atomically (temp file, fsync, rename)."""
+    import numpy as np
+
     path = os.fspath(path)
     tmp = f"{path}.tmp-{os.getpid()}"
     arrays = {f"series_{k}": np.asarray(v) for k, v in res.series.items()}
@@ -410,12 +412,10 @@ def run(args) -> int:
         if os.path.abspath(args.out) == os.path.abspath(ckpt):
             raise OutputError(f"--out and --checkpoint are the same file ({args.out})")
     ckpt_dir = os.path.dirname(os.path.abspath(ckpt))
-    made_dir = not os.path.isdir(ckpt_dir)
     check_writable(ckpt, "--checkpoint", create_dirs=True)
     locks = []
     try:
-        if made_dir:
-            os.makedirs(ckpt_dir, exist_ok=True)  # for the lock file; removed again below when empty
+        _ckpt.make_dir(ckpt_dir)  # for the lock file (marked as esmc's: removed again below when empty)
         for path, what in ((args.out, "--out"), (ckpt, "checkpoint")):
             if path is not None:
                 locks.append(OutputLock(path, what).acquire())
@@ -428,16 +428,14 @@ def run(args) -> int:
             )
         if args.out is not None and os.path.exists(args.out) and not args.overwrite and not (args.resume and have_ckpt):
             raise OutputError(f"--out {args.out} exists: pass --overwrite to replace it (or choose another file)")
-        return _run_locked(args, mix, kwargs, ckpt, threads, progress, made_dir)
+        return _run_locked(args, mix, kwargs, ckpt, threads, progress)
     finally:
         for lock in reversed(locks):
             lock.release()
-        if made_dir:
-            with contextlib.suppress(OSError):
-                os.rmdir(ckpt_dir)  # only if empty: a kept checkpoint keeps it
+        _ckpt.tidy_dir(ckpt_dir)  # only esmc's own folder, only if empty: a kept checkpoint keeps it
 
 
-def _run_locked(args, mix, kwargs, ckpt, threads, progress, made_dir) -> int:
+def _run_locked(args, mix, kwargs, ckpt, threads, progress) -> int:
     from . import api as _sim
     from . import checkpoint as _ckpt
     from .api import SimulationInterrupted
@@ -474,7 +472,7 @@ def _run_locked(args, mix, kwargs, ckpt, threads, progress, made_dir) -> int:
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - so that the interpreter's final flush is quiet
         return 2
     if not args.keep_checkpoint:
-        _ckpt.remove(ckpt, remove_dir=False)
+        _ckpt.remove(ckpt)
     return 0
 
 
