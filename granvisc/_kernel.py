@@ -341,6 +341,14 @@ def _brent(a, fa, bb, fb, m, x, alpha, cumulants, W1, W2, tol, maxit):
 MAX_CUMULANT_SHIFT = 2.0
 #: the largest change of any ln(T_k/T_s) in one Newton iteration of the many-species solver
 MAX_NEWTON_STEP = 2.0
+#: a full Newton step below this (relative to max(1, |ln T|)) is rounding noise: converged.  The
+#: forward-difference Jacobian is good to ~1e-7, so from a step of 1e-9 one more step lands within
+#: ~1e-16 of the root; a point with no root has O(1) steps.
+NEWTON_STEP_TOL = 1e-9
+#: where the line search cannot decrease |F| (noise floor), a Newton step below this still means a
+#: root (noise in F of 1e-9 of the rates with a condition number up to 1e3 gives steps ~1e-6); the
+#: steps at minima of |F| that are not roots are O(1), far above either side of this threshold
+NEWTON_STALL_TOL = 1e-5
 
 
 @jit
@@ -483,10 +491,21 @@ def residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F):
 def root_n(m, x, alpha, s, cumulants, W1, W2):
     """Damped Newton in ln(T_k/T_s), k < s, with a forward-difference Jacobian; returns a status.
 
-    The log-temperatures are left in W1[LOGT_] (start: whatever is there).  Converged
-    when the residual is below 1e-14 of the cooling rates themselves (relative: near
-    alpha = 1 they are O(1 - alpha)), or when a full Newton step is below 1e-14 of the
-    largest log-temperature ratio.  Steps are bounded by MAX_NEWTON_STEP.
+    The log-temperatures are left in W1[LOGT_] (start: whatever is there).  Steps are
+    bounded by MAX_NEWTON_STEP (trust region) and damped by a backtracking line search
+    on |F|.  Stop criteria - chosen so that the decision does not depend on rounding
+    noise, which differs between the plain-Python and the compiled engine (libm ``exp``,
+    ``pow``): the residual |F| of a converged root sits at a rounding floor that can be
+    1e-9 of the cooling rates (they cancel terms much larger than themselves), so it is
+    used only for the clear-cut case (|F| <= 1e-14 of the rates); otherwise the *Newton
+    step* decides:
+
+    * a full Newton step below NEWTON_STEP_TOL (relative to max(1, |ln T|)) is at the
+      noise level: it is taken and the iteration has converged (quadratic convergence
+      puts the point at the rounding floor);
+    * a line search that finds no decrease means the residual is noise-dominated: a
+      root if the Newton step is below NEWTON_STALL_TOL, otherwise no root (a minimum
+      of |F| that is not a zero has O(1) Newton steps).
     """
     logt = W1[LOGT_]
     F = W1[F_]
@@ -514,19 +533,26 @@ def root_n(m, x, alpha, s, cumulants, W1, W2):
             Fp[p] = -F[p]
         if not solve_linear(J, Fp, dl, k):
             return NO_ROOT
-        # trust region: at most MAX_NEWTON_STEP in any ln(T_k/T_s) per iteration (a far-off Newton
-        # step overflows exp and leaves the basin of the physical root)
         big_step = 0.0
+        big = 1.0
         for p in range(k):
             big_step = max(big_step, abs(dl[p]))
-        if big_step > MAX_NEWTON_STEP:
+            big = max(big, abs(logt[p]))
+        if big_step <= NEWTON_STEP_TOL * big:  # at the noise level: take it, converged
             for p in range(k):
-                dl[p] *= MAX_NEWTON_STEP / big_step
+                logt[p] += dl[p]
+            fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
+            return OK if isfinite(fn) else NO_ROOT
+        # trust region: at most MAX_NEWTON_STEP in any ln(T_k/T_s) per iteration (a far-off Newton
+        # step overflows exp and leaves the basin of the physical root)
+        shrink = 1.0
+        if big_step > MAX_NEWTON_STEP:
+            shrink = MAX_NEWTON_STEP / big_step
         lam = 1.0
         accepted = False
         for _ls in range(30):
             for p in range(k):
-                trial[p] = logt[p] + lam * dl[p]
+                trial[p] = logt[p] + lam * shrink * dl[p]
             trial[s - 1] = 0.0
             ft, _ = residual_n(trial, m, x, alpha, s, cumulants, W1, W2, Fp)
             if isfinite(ft) and ft < (1.0 - 1e-4 * lam) * fn:
@@ -534,16 +560,12 @@ def root_n(m, x, alpha, s, cumulants, W1, W2):
                 break
             lam *= 0.5
         if not accepted:
-            return NO_ROOT if fn > 1e-10 * size else OK  # stalled at the rounding floor: converged
-        step = 0.0
-        big = 0.0
+            # the residual is noise-dominated: a root only if Newton says it is next to one
+            fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
+            return OK if big_step <= NEWTON_STALL_TOL * big else NO_ROOT
         for p in range(s):
-            step = max(step, abs(trial[p] - logt[p]))
             logt[p] = trial[p]
-            big = max(big, abs(logt[p]))
         fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
-        if lam == 1.0 and step <= 1e-14 * big:
-            return OK
     return NO_CONVERGENCE
 
 
