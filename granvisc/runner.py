@@ -525,7 +525,10 @@ class ResultStore:
     def keys(self) -> set:
         if not self.directory.is_dir():
             return set()
-        return {p.stem for p in self.directory.iterdir() if p.suffix in (".json", ".npz") and not p.name.startswith(".")}
+        # regular files only: a FIFO, device or directory of a result's name is not a result (and a FIFO
+        # would block the reader forever)
+        return {p.stem for p in self.directory.iterdir()
+                if p.suffix in (".json", ".npz") and not p.name.startswith(".") and p.is_file()}
 
     def file_of(self, key) -> Path:
         j, z = self._paths(key)
@@ -561,12 +564,14 @@ class ResultStore:
                         raise ValueError("not a result document")
                     result = dict(doc["result"])
                     result.update({k: np.array(f[k]) for k in f.files if k != "__json__"})
-            else:
+            elif j.is_file():
                 with open(j, "rb") as fh:
                     doc = json.loads(fh.read().decode("utf-8"))
                 if not isinstance(doc, dict) or not isinstance(doc.get("result"), dict):
                     raise ValueError("not a result document")
                 result = doc["result"]
+            else:
+                raise FileNotFoundError(f"no regular file {j.name}")
             meta = doc.get("meta", {})
             if not isinstance(meta, dict):
                 raise ValueError("meta is not a table")

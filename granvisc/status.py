@@ -19,6 +19,7 @@ LARGE_CUMULANT = 16  #: some :math:`|c_i| > 0.5`, where the first-Sonine truncat
 NO_CONVERGENCE = 32  #: the multi-species Newton iteration did not converge
 NEGATIVE_ETA = 64  #: the total shear viscosity is not positive (eta_c < -eta_k; only with :math:`|c_i| \gg 1`)
 
+KNOWN = NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | LARGE_CUMULANT | NO_CONVERGENCE | NEGATIVE_ETA
 FATAL = NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | NO_CONVERGENCE | NEGATIVE_ETA
 
 REASONS = {
@@ -37,11 +38,29 @@ class NoPhysicalSolution(ValueError):
 
 
 def describe(code: int) -> str:
-    """Human-readable reasons for a status code."""
+    """Human-readable reasons for a status code; bits this version does not know are named as such."""
+    if isinstance(code, (bool, np.bool_)) or not isinstance(code, (int, np.integer)):
+        try:
+            f = float(code)
+        except (TypeError, ValueError):
+            raise ValueError(f"status code must be an integer; got {code!r}") from None
+        if not f.is_integer():
+            raise ValueError(f"status code must be an integer; got {code!r}")
+        code = int(f)
     code = int(code)
+    if code < 0:
+        raise ValueError(f"status code must be a non-negative integer (a bit set); got {code}")
     if code == OK:
         return "ok"
-    return "; ".join(text for bit, text in REASONS.items() if code & bit)
+    parts = [text for bit, text in REASONS.items() if code & bit]
+    unknown = code & ~KNOWN
+    bit = 1
+    while unknown:
+        if unknown & bit:
+            parts.append(f"unknown status bit {bit}")
+            unknown &= ~bit
+        bit <<= 1
+    return "; ".join(parts)
 
 
 def fatal(status) -> np.ndarray:
