@@ -406,6 +406,7 @@ def run(args) -> int:
         max_steps=args.max_steps,
     )
     ckpt = _checkpoint_path(args, kwargs, mix)  # also validates every run parameter, before anything is written
+    _STATE["checkpoint"] = ckpt
     # every output is checked before the simulation: an unwritable one is an error now, not after the run
     if args.out is not None:
         check_writable(args.out, "--out")
@@ -448,19 +449,16 @@ def _run_locked(args, mix, kwargs, ckpt, threads, progress) -> int:
             resume=args.resume, keep_checkpoint=True,  # removed below, once the outputs are written
             theory=not args.no_theory, **kwargs,
         )
-        if args.out is not None:
-            save_npz(args.out, res)
         text = json.dumps(res.to_dict(), sort_keys=True) if args.json else _report(res)
+        if args.out is not None:
+            with _sim._signals_ignored():  # a signal now would only lose the finished work's output
+                save_npz(args.out, res)
     except SimulationInterrupted as exc:
         print(f"esmc: {exc}; rerun the same command with --resume to continue", file=sys.stderr)
         return _exit_code(exc)
     except KeyboardInterrupt as exc:
         kind = _kind(exc)
-        if started and os.path.exists(ckpt):
-            print(f"esmc: {kind}; the state is kept in {ckpt}: rerun the same command with --resume to finish "
-                  "(the results were not written)", file=sys.stderr)
-        else:
-            print(f"esmc: {kind} before the run started; nothing to save", file=sys.stderr)
+        print(_interrupt_message(kind, ckpt if started else None), file=sys.stderr)
         return _exit_code(exc)
     try:
         print(text)
@@ -471,8 +469,10 @@ def _run_locked(args, mix, kwargs, ckpt, threads, progress) -> int:
         with contextlib.suppress(OSError):
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - so that the interpreter's final flush is quiet
         return 2
-    if not args.keep_checkpoint:
-        _ckpt.remove(ckpt)
+    with _sim._signals_ignored():
+        if not args.keep_checkpoint:
+            _ckpt.remove(ckpt)
+        _STATE["finished"] = True  # a signal from here on finds the work done
     return 0
 
 
@@ -504,10 +504,24 @@ def main(argv=None) -> int:
                     print(f"esmc: error: {one_line(exc)}", file=sys.stderr)
                     return 1
     except KeyboardInterrupt as exc:
-        kind = _kind(exc)
-        print(f"esmc: {kind}; nothing was running yet", file=sys.stderr)
+        if _STATE.get("finished"):
+            return 0  # the signal came after everything was written: nothing was lost
+        print(_interrupt_message(_kind(exc), _STATE.get("checkpoint")), file=sys.stderr)
         return _exit_code(exc)
+    finally:
+        _STATE.clear()
     return 0  # pragma: no cover
+
+
+#: The checkpoint of the ``esmc run`` in progress (for the message of an interrupt outside the simulation).
+_STATE: dict = {}
+
+
+def _interrupt_message(kind, ckpt) -> str:
+    if ckpt is not None and os.path.exists(ckpt):
+        return (f"esmc: {kind}; the state is kept in {ckpt}: rerun the same command with --resume to continue "
+                "(no results were written)")
+    return f"esmc: {kind} before the simulation started; nothing to save: rerun the same command"
 
 
 if __name__ == "__main__":  # pragma: no cover
