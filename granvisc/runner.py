@@ -558,12 +558,17 @@ class ResultStore:
         j, z = self._paths(key)
         try:
             if z.is_file():
-                with np.load(z, allow_pickle=False) as f:
-                    doc = json.loads(str(f["__json__"]))
-                    if not isinstance(doc, dict) or not isinstance(doc.get("result"), dict):
-                        raise ValueError("not a result document")
-                    result = dict(doc["result"])
-                    result.update({k: np.array(f[k]) for k in f.files if k != "__json__"})
+                # opened here, not by np.load: it leaks its handle on a file that is not a zip (empty, truncated)
+                with open(z, "rb") as fh:
+                    f = np.load(fh, allow_pickle=False)
+                    if not isinstance(f, np.lib.npyio.NpzFile):
+                        raise ValueError("not an .npz archive")
+                    with f:
+                        doc = json.loads(str(f["__json__"]))
+                        if not isinstance(doc, dict) or not isinstance(doc.get("result"), dict):
+                            raise ValueError("not a result document")
+                        result = dict(doc["result"])
+                        result.update({k: np.array(f[k]) for k in f.files if k != "__json__"})
             elif j.is_file():
                 with open(j, "rb") as fh:
                     doc = json.loads(fh.read().decode("utf-8"))
