@@ -16,8 +16,16 @@ Examples
 ``esmc sweep spec.toml``
     The same from a TOML specification (see ``esmc.sweep``).
 
-Exit status: 0 done; 2 bad input; 130 interrupted by SIGINT, 143 by SIGTERM
-(state checkpointed; rerun the same command with ``--resume``).
+Outputs.  Every output (``--out``, the checkpoint, a sweep's table and results folder) is
+checked for writability before anything is simulated.  An existing ``--out`` file or
+checkpoint is never replaced silently: pass ``--resume`` (continue the checkpoint) or
+``--overwrite`` (start afresh and replace).  A second ``esmc`` writing the same output is
+refused (``OUT.lock``, released when its holder dies, even by ``kill -9``).
+Limits: a run may plan at most 1e7 steps (``--max-steps``); ``--threads`` from 1 to the cores.
+
+Exit status: 0 done; 1 non-finite results (never returned); 2 bad input, a bad checkpoint,
+an unwritable or busy output; 130 interrupted by SIGINT, 143 by SIGTERM (state
+checkpointed; rerun the same command with ``--resume``; a sweep: rerun the same command).
 """
 
 from __future__ import annotations
