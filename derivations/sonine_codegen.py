@@ -1,0 +1,149 @@
+"""Render the Sonine-order matrix elements of :mod:`derivations.sonine` into ``granvisc/_generated/sonine*.py``.
+
+Same machinery as :mod:`derivations.codegen` (its printers and :func:`~derivations.codegen.render`,
+CSE, a float and a 50-digit mpmath rendering, hash headers), with its own manifest
+(:mod:`derivations._sonine_manifest`) so that the existing generated modules stay
+byte-identical.  The float rendering imports ``sqrt`` and ``pi`` from NumPy: every
+generated function accepts arrays (the solver :mod:`granvisc.sonine` is vectorized over
+parameter points) as well as floats.
+
+Numerical form.  A pair core is :math:`\\sqrt\\pi\\sqrt{1+\\theta}\\,\\theta^{-1/2}b_i^{-1/2}\\,
+N(\\theta,A)/[\\theta^a(1+\\theta)^b]` (:class:`derivations.sonine.Core`), with
+:math:`\\theta = b_j/b_i` and :math:`A = \\mu_{ji}(1+\\alpha_{ij})`; N is written as a Horner
+polynomial in A whose coefficients are Horner polynomials in theta.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from . import _sonine_manifest as M
+from . import sonine as S
+from .codegen import Function, _atomic_write, _FloatPrinter, _MpPrinter, render
+from .symbols import alpha, b1, b2, mu
+
+#: largest order of the one-species elastic table (Pekeris-Alterman check needs > NMAX)
+NMAX_ELASTIC = 8
+
+THETA, A_, OPT, PRE = sp.symbols("theta A opt pre", positive=True)
+MU_IJ = sp.Symbol("mu_ij", positive=True)
+PAIR_ARGS = ((b1, "b_i"), (b2, "b_j"), (mu, "mu_ji"), (MU_IJ, "mu_ij"), (alpha, "alpha"))
+PAIR_DOC = """
+    Parameters
+    ----------
+    b_i, b_j : float or ndarray
+        Gaussian widths :math:`b = m/(2T)` of species i and j [1/velocity^2].
+    mu_ji, mu_ij : float or ndarray
+        :math:`\\\\mu_{ji} = m_j/(m_i+m_j)` and :math:`\\\\mu_{ij} = 1-\\\\mu_{ji}` (passed, not subtracted) [-].
+    alpha : float or ndarray
+        Restitution coefficient :math:`\\\\alpha_{ij}` [-]."""
+
+
+def _horner(core: S.Core):
+    """N(theta, A)/(theta^a opt^b) with N Horner in A (coefficients Horner in theta); opt = 1 + theta."""
+    th, a_ = sp.Symbol("theta"), sp.Symbol("A")
+    poly = sp.Poly(core.num.as_expr(), a_)
+    out = sp.S.Zero
+    for c in poly.all_coeffs():
+        c = sp.horner(sp.expand(c), wrt=th) if c.has(th) else c
+        out = out * A_ + c.xreplace({th: THETA})
+    den = THETA**core.a * OPT**core.b
+    return PRE * out / den
+
+
+def sonine_functions():
+    n = S.NMAX
+    T1, T2 = S.tau_cores(n)
+    pair_out = tuple(_horner(T1[p][q]) for p in range(n) for q in range(n))
+    pair_out += tuple(_horner(T2[p][q]) * mu / MU_IJ for p in range(n) for q in range(n))
+    selfm = S.tau_self(n)
+    self_out = tuple(sp.horner(sp.expand(selfm[p][q] * sp.sqrt(b1) / sp.sqrt(2 * sp.pi)), wrt=alpha) * PRE
+                     for p in range(n) for q in range(n))
+    norms = S.norms(n)
+    dil = S.dilation_matrix(n)
+    el = S.one_species_elastic(NMAX_ELASTIC)
+    el_out = tuple(sp.nsimplify(el[p][q] / sp.sqrt(2 * sp.pi)) * sp.sqrt(2 * sp.pi)
+                   for p in range(NMAX_ELASTIC) for q in range(NMAX_ELASTIC))
+    return [
+        Function(
+            "tau_pair", PAIR_ARGS, pair_out,
+            f"Pair cores (T1, T2) of the Sonine-order shear matrix per n_j sigma_ij^2 chi_ij, Maxwellian references.\n\n"
+            f"    Returns a tuple of 2 N^2 values, N = {n}: T1[p][q] at index p*N + q (first slot, the\n"
+            f"    J_ij[h_i, f_j] part of tau_ii^pq), then T2[p][q] at N^2 + p*N + q (second slot, tau_ij^pq);\n"
+            f"    derivations.sonine.tau_first_slot_pair / tau_second_slot_pair.\n{PAIR_DOC}",
+            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
+                     ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
+        ),
+        Function(
+            "tau_self", ((b1, "b"), (alpha, "alpha")), self_out,
+            f"Self-collision part of tau_ii^pq per n_i sigma_ii^2 chi_ii (both slots, theta = 1, mu = 1/2).\n\n"
+            f"    Returns N^2 = {n * n} values, index p*N + q (derivations.sonine.tau_self).\n\n"
+            "    Parameters\n    ----------\n    b : float or ndarray\n        m/(2T) [1/velocity^2].\n"
+            "    alpha : float or ndarray\n        alpha_ii [-].",
+            prelude=(("pre", sp.sqrt(2 * sp.pi) / sp.sqrt(b1)),),
+        ),
+        Function(
+            "norms", (), tuple(norms[p][p] for p in range(n)),
+            "Diagonal of (1/(n T^2)) int m^2 V_x^2 V_y^2 S_p S_q f_M (orthogonal; derivations.sonine.norms).",
+        ),
+        Function(
+            "dilation", (), tuple(dil[p][q] for p in range(n) for q in range(n)),
+            "(1/(n T^2)) int m V_x V_y S_p V.d/dV (f_M m V_x V_y S_q), index p*N + q\n"
+            "    (derivations.sonine.dilation_matrix).",
+        ),
+        Function(
+            "elastic_one_species", (), el_out,
+            f"tau^pq of one elastic species at b = m/(2T) = 1, per n sigma^2, p, q < {NMAX_ELASTIC}, index\n"
+            f"    p*{NMAX_ELASTIC} + q (derivations.sonine.one_species_elastic; exact numbers).",
+        ),
+    ]
+
+
+MODULE_DOC = "Sonine-order matrix elements of the shear-viscosity problem (dilute, Maxwellian references)."
+
+
+def _header(inputs, body, mp):
+    return (
+        "# " + "-" * 76 + "\n"
+        "# GENERATED by `python -m derivations` -- do not edit by hand.\n"
+        "# derivation sources: " + ", ".join(f"derivations/{s}" for s in M.SOURCES) + "\n"
+        f"# inputs-sha256: {inputs}\n"
+        f"# content-sha256: {M.content_hash(body)}\n"
+        f"# rendered for: {'mpmath (exact rational constants)' if mp else 'float64 (NumPy; floats or arrays)'}\n"
+        "# " + "-" * 76 + "\n" + "# ---- end of header ----\n"
+    )
+
+
+def build() -> dict:
+    inputs = M.inputs_hash()
+    fns = sonine_functions()
+    files = {}
+    for mp in (False, True):
+        printer = _MpPrinter() if mp else _FloatPrinter()
+        imports = "from mpmath import mpf, pi, sqrt\n" if mp else "from numpy import pi, sqrt\n"
+        names = ", ".join(repr(f.name) for f in fns)
+        body = (
+            f'"""{MODULE_DOC}\n\nGenerated from the SymPy derivations; see derivations/sonine_codegen.py.\n"""\n\n'
+            f"{imports}\n__all__ = [{names}]\n\n#: Sonine orders of tau_pair, tau_self, norms, dilation (p, q < NMAX)\n"
+            f"NMAX = {S.NMAX}\n#: orders of elastic_one_species\nNMAX_ELASTIC = {NMAX_ELASTIC}\n\n\n"
+            + "\n\n".join(render(f, printer) for f in fns)
+        )
+        files[f"sonine{'_mp' if mp else ''}.py"] = _header(inputs, body, mp) + body
+    return files
+
+
+def write(files=None) -> list:
+    files = build() if files is None else files
+    changed = []
+    for name, text in files.items():
+        path = M.OUT_DIR / name
+        if path.exists() and path.read_text() == text:
+            continue
+        _atomic_write(path, text)
+        changed.append(name)
+    return changed
+
+
+def verify() -> list:
+    files = build()
+    return [name for name, text in files.items() if not (M.OUT_DIR / name).exists() or (M.OUT_DIR / name).read_text() != text]
