@@ -255,3 +255,97 @@ def test_generated_equals_the_derivation_at_a_rational_point():  # ~20 s (SymPy 
                 k = slot * N * N + p * N + q
                 assert abs(g[k] - exact) < mpmath.mpf(10) ** -40 * abs(exact)  # the twin is exact to ~50 digits
                 assert abs(f[k] - float(exact)) < 1e-8 * abs(float(exact))  # as test_float_against_50_digits
+
+
+# ================================================================== stage 2: the dilute solver
+import granvisc as gv  # noqa: E402
+from granvisc import sonine as GS  # noqa: E402
+
+
+def _binary(**kw):
+    base = dict(mass_ratio=4.0, size_ratio=1.3, x1=0.4, phi=0.0, alpha=0.8)
+    base.update(kw)
+    return gv.Mixture(**base)
+
+
+@pytest.mark.parametrize("thermostat", ["driven", "free"])
+@pytest.mark.parametrize("cumulants", [True, False])
+def test_order_one_is_todays_result(thermostat, cumulants):
+    mix = gv.Mixture(mass_ratio=[1.0, 4.0, 0.1], size_ratio=[1.0, 1.5, 0.7], x1=[0.5, 0.3, 0.9], phi=0.0,
+                     alpha=[1.0, 0.8, 0.6])
+    ref = gv.shear_viscosity(mix, thermostat, cumulants)
+    # the public order-1 entry point delegates: identical bits
+    same = GS.shear_viscosity_sonine(mix, sonine=1, thermostat=thermostat, cumulants=cumulants)
+    assert np.array_equal(same.eta, ref.eta) and np.array_equal(same.eta_kinetic_species, ref.eta_kinetic_species)
+    # this module's own order-1 system: the same derived terms in other renderings (numpy vs the kernel's
+    # Horner/stable forms) and LAPACK instead of the kernel's elimination; measured 4e-16, asserted 1e-13
+    eta, etai, _ = GS.kinetic_viscosity_sonine(mix, 1, thermostat, cumulants)
+    np.testing.assert_allclose(eta, ref.eta_kinetic, rtol=1e-13)
+    np.testing.assert_allclose(etai, ref.eta_kinetic_species, rtol=1e-13)
+
+
+def _swap(mix):
+    """The same mixture with species 1 and 2 exchanged."""
+    return gv.Mixture(masses=mix.masses[..., ::-1], diameters=mix.diameters[..., ::-1],
+                      fractions=mix.fractions[..., ::-1], alpha_ij=mix.alpha_ij[..., ::-1, ::-1], phi=mix.phi,
+                      reference=(1, 0))
+
+
+@pytest.mark.parametrize("n", range(1, GS.NMAX + 1))
+def test_exchange_identical_species_and_tracer_at_every_order(n):
+    mix = gv.Mixture(mass_ratio=[4.0, 0.3], size_ratio=[1.3, 0.8], x1=[0.4, 0.7], phi=0.0,
+                     alpha_ij=[[[0.8, 0.7], [0.7, 0.9]], [[0.95, 0.6], [0.6, 0.75]]])
+    e, ei, _ = GS.kinetic_viscosity_sonine(mix, n)
+    f, fi, _ = GS.kinetic_viscosity_sonine(_swap(mix), n)
+    np.testing.assert_allclose(f, e, rtol=1e-12)  # an exact symmetry; rounding only
+    np.testing.assert_allclose(fi[..., ::-1], ei, rtol=1e-12)
+    # identical species = one species (in units of the same sigma_ab v0)
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=0.7)
+    two = gv.Mixture(mass_ratio=1.0, size_ratio=1.0, x1=0.3, phi=0.0, alpha=0.7)
+    e1, _, _ = GS.kinetic_viscosity_sonine(one, n)
+    e2, _, _ = GS.kinetic_viscosity_sonine(two, n)
+    np.testing.assert_allclose(e2, e1, rtol=1e-12)
+    # tracer limit: x_1 -> 0 gives the pure species 2 (O(x_1) corrections; x_1 = 1e-9)
+    tr = gv.Mixture(mass_ratio=3.0, size_ratio=1.2, x1=1e-9, phi=0.0, alpha=0.8)
+    pure = gv.Mixture(masses=[tr.masses[1]], diameters=[tr.diameters[1]], fractions=[1.0], phi=0.0, alpha=0.8)
+    et, _, _ = GS.kinetic_viscosity_sonine(tr, n)
+    ep, _, _ = GS.kinetic_viscosity_sonine(pure, n)
+    # the reduced units differ (nu of the pair (1, 2) vs of species 2 alone): compare eta/nu_ref
+    nu_t = GS._nu_ref(np.array([tr.masses]), np.array([tr.diameters]), (0, 1))[0]
+    nu_p = GS._nu_ref(np.array([pure.masses]), np.array([pure.diameters]), (0, 0))[0]
+    assert et / nu_t == pytest.approx(ep / nu_p, rel=1e-7)  # O(x_1) = 1e-9 times O(10) coefficients
+
+
+def test_elastic_mixtures_converge():
+    mix = gv.Mixture(mass_ratio=[1.0, 4.0, 10.0], size_ratio=[1.0, 1.0, 2.0], x1=[0.5, 0.5, 0.2], phi=0.0, alpha=1.0)
+    seq = np.array([GS.kinetic_viscosity_sonine(mix, n)[0] for n in range(1, GS.NMAX + 1)])
+    ratio = seq / seq[0]
+    print("\nelastic binary mixtures, dilute: eta_N/eta_1 (columns: (m1/m2, s1/s2, x1) = (1,1,.5), (4,1,.5), (10,2,.2))")
+    for n, r in enumerate(ratio, 1):
+        print(f"  N = {n}: " + "  ".join(f"{v:.9f}" for v in r)
+              + ("" if n == 1 else "   diff " + "  ".join(f"{v:+.1e}" for v in ratio[n - 1] - ratio[n - 2])))
+    d = np.diff(seq, axis=0)
+    assert np.all(d > 0)  # elastic: variational (Chapman-Cowling 7.51), monotone from below
+    assert np.all(d[1:] < 0.5 * d[:-1])  # contracting: each correction less than half the previous
+    assert np.all(d[-1] / seq[-1] < 5e-5)  # measured 6e-6 (m1/m2 = 4), 2.7e-5 (m1/m2 = 10, s1/s2 = 2)
+
+
+def test_inelastic_sequence_and_auto():
+    mix = gv.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.0, alpha=[0.9, 0.7])
+    for thermostat in ("driven", "free"):
+        seq = np.array([GS.kinetic_viscosity_sonine(mix, n, thermostat)[0] for n in range(1, GS.NMAX + 1)])
+        print(f"\nm1/m2 = 4, x1 = 1/2, {thermostat}: eta*_N (alpha = 0.9, 0.7)")
+        for n, r in enumerate(seq, 1):
+            print(f"  N = {n}: " + "  ".join(f"{v:.9f}" for v in r))
+        assert np.all(np.abs(np.diff(seq, axis=0))[-1] < 2e-3 * seq[-1])  # measured 1e-4 (alpha = 0.7, driven)
+    r = GS.shear_viscosity_sonine(mix, sonine="auto", rtol=1e-3)
+    assert np.all(r.ok)
+    r = GS.shear_viscosity_sonine(mix, sonine="auto", rtol=1e-12, on_failure="nan")
+    assert np.all(r.status & gv.status.NO_CONVERGENCE)  # not reachable with N <= 6
+
+
+def test_dense_is_refused_for_now():
+    with pytest.raises(NotImplementedError):
+        GS.shear_viscosity_sonine(_binary(phi=0.1), sonine=2)
+    with pytest.raises(ValueError):
+        GS.kinetic_viscosity_sonine(_binary(), GS.NMAX + 1)
