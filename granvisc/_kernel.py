@@ -47,20 +47,40 @@ mono_viscosity = jit(_mono.reduced_viscosity)
 def solve_linear(A, b, x, s):
     """Solve A x = b (s x s) by Gaussian elimination with partial pivoting; A, b are overwritten.
 
+    The system is equilibrated first (each row, then each column, scaled to a largest
+    entry of 1; x is unscaled at the end), so that the singularity test - a pivot below
+    1e-14 of the equilibrated matrix - depends neither on the units of the equations
+    and unknowns nor on their order: the kinetic system (46) of a mass ratio 1e5 has
+    rows and columns 1e9 apart, and an unscaled test against the largest entry declared
+    it singular in one species order and not in the other.
+
     Returns False when the matrix is singular to working precision.
     """
-    scale = 0.0
+    cs = np.empty(s)
     for i in range(s):
+        r = 0.0
         for j in range(s):
-            scale = max(scale, abs(A[i, j]))
-    if scale == 0.0:
-        return False
+            r = max(r, abs(A[i, j]))
+        if r == 0.0 or not isfinite(r):
+            return False
+        for j in range(s):
+            A[i, j] /= r
+        b[i] /= r
+    for j in range(s):
+        c = 0.0
+        for i in range(s):
+            c = max(c, abs(A[i, j]))
+        if c == 0.0:
+            return False
+        cs[j] = c
+        for i in range(s):
+            A[i, j] /= c
     for k in range(s):
         p = k
         for i in range(k + 1, s):
             if abs(A[i, k]) > abs(A[p, k]):
                 p = i
-        if abs(A[p, k]) <= 1e-14 * scale:
+        if not (abs(A[p, k]) > 1e-14):
             return False
         if p != k:
             for j in range(s):
@@ -80,6 +100,8 @@ def solve_linear(A, b, x, s):
         for j in range(i + 1, s):
             acc -= A[i, j] * x[j]
         x[i] = acc / A[i, i]
+    for i in range(s):
+        x[i] /= cs[i]
     return True
 
 

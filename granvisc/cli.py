@@ -183,6 +183,7 @@ def cmd_sweep(a) -> int:
         dask_local=a.dask_local if a.dask_local is not None else run.get("dask_local"),
         progress=None if a.progress is None else a.progress,
     )
+    runner.check_interrupt()
     files = write_table(table, out)
     if not a.keep_results:
         runner.ResultStore(results).discard(stats.keys)  # only this sweep's block files; never anything else
@@ -243,10 +244,15 @@ def main(argv=None) -> int:
     a = parser.parse_args(argv)
     if a.command is None:
         a = parser.parse_args(["viscosity"])
-    from .runner import Interrupted
+    from .runner import Interrupted, _install_sigterm, _restore_sigterm, deferred_signals
 
+    previous = _install_sigterm()  # SIGTERM like Ctrl-C
     try:
-        code = a.func(a)
+        if a.command == "sweep":  # signals at safe points only: never half way through writing a file
+            with deferred_signals():
+                code = a.func(a)
+        else:
+            code = a.func(a)
         sys.stdout.flush()  # a full or closed stdout fails here, inside the handlers below
         return code
     except _st.NoPhysicalSolution as e:
@@ -271,6 +277,8 @@ def main(argv=None) -> int:
         _quiet_stdout()
         print(f"granvisc: error: {e.strerror or e}" + (f": {e.filename}" if e.filename else ""), file=sys.stderr)
         return 2
+    finally:
+        _restore_sigterm(previous)
 
 
 def _quiet_stdout():

@@ -33,6 +33,7 @@ the calling process).
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import hashlib
@@ -650,9 +651,10 @@ def run_tasks(
         finished file is read back before it is reused; one that cannot be read or fails this
         check counts as missing: a :class:`ResultWarning` names the file and it is recomputed.
 
-    Signals.  SIGTERM is handled like Ctrl-C while this runs (in the main thread): the
-    pool's workers are stopped, finished results are kept, and :class:`Interrupted` (a
-    ``KeyboardInterrupt``) is raised.  Pool workers also die with this process if it is
+    Signals.  SIGTERM is handled like Ctrl-C while this runs (in the main thread, see
+    :func:`deferred_signals`): at the next safe point the pool's workers are stopped,
+    finished results are kept, and :class:`Interrupted` (a ``KeyboardInterrupt``) is
+    raised; a task computed in this process is interrupted at once.  Pool workers also die with this process if it is
     killed outright (:func:`_die_with_parent`).
 
     Returns
@@ -708,7 +710,8 @@ def run_tasks(
         stats.task_seconds += float(meta.get("task_seconds", 0.0))
         bar.update(task.weight)
 
-    previous_term = _install_sigterm()
+    guard = deferred_signals()
+    guard.__enter__()
     try:
         if not pending:
             stats.backend = "none (all finished)"
@@ -724,6 +727,7 @@ def run_tasks(
                 for f in as_completed(list(futures)):
                     result, meta = f.result()
                     record(futures[f], result, meta)
+                    check_interrupt()
             finally:
                 client.close()
                 if cluster is not None:
@@ -734,8 +738,10 @@ def run_tasks(
             if n <= 1:
                 stats.backend = "inline"
                 for t in pending:
-                    result, meta = execute(t.func, t.args, None)
+                    with interruptible():  # a signal stops the task itself (it may run for minutes)
+                        result, meta = execute(t.func, t.args, None)
                     record(t, result, meta)
+                    check_interrupt()
             else:
                 import concurrent.futures as cf
                 import multiprocessing as mp
@@ -746,9 +752,13 @@ def run_tasks(
                                               initargs=(1, os.getpid()))
                 try:
                     futures = {pool.submit(execute, t.func, t.args, 1): t for t in pending}
-                    for f in cf.as_completed(futures):
-                        result, meta = f.result()
-                        record(futures[f], result, meta)
+                    waiting = set(futures)
+                    while waiting:  # short waits: a signal (flagged by its handler) is seen within 0.2 s
+                        done_now, waiting = cf.wait(waiting, timeout=0.2, return_when=cf.FIRST_COMPLETED)
+                        for f in done_now:
+                            result, meta = f.result()
+                            record(futures[f], result, meta)
+                        check_interrupt()
                 except BaseException:
                     # interrupted or a task failed: keep what finished, do not wait for the rest
                     procs = list(getattr(pool, "_processes", {}).values())
@@ -761,8 +771,9 @@ def run_tasks(
                             proc.kill()
                     raise
                 pool.shutdown(wait=True)
+        check_interrupt()
     finally:
-        _restore_sigterm(previous_term)
+        guard.__exit__(None, None, None)
         bar.close()
         stats.wall_seconds = time.perf_counter() - t_start
     return stats
@@ -770,6 +781,75 @@ def run_tasks(
 
 def _raise_interrupted(signum, frame):
     raise Interrupted(signum)
+
+
+# Signals while a sweep runs.  Raising from a signal handler at an arbitrary moment can land in a
+# finalizer (ZipFile.__del__: "Exception ignored ... KeyboardInterrupt" on stderr) or in the middle
+# of writing a result; so SIGINT and SIGTERM only set a flag, and the sweep raises Interrupted at
+# safe points (check_interrupt: between results, every 0.2 s while waiting).  Inside
+# ``interruptible()`` (a task computed in this process) and on a second signal they raise at once.
+_signal_state = {"pending": None, "now": False, "depth": 0}
+
+
+def _flag_signal(signum, frame):
+    if _signal_state["now"] or _signal_state["pending"] is not None:
+        _signal_state["pending"] = None
+        raise Interrupted(signum)
+    _signal_state["pending"] = signum
+
+
+def check_interrupt() -> None:
+    """Raise :class:`Interrupted` if SIGINT/SIGTERM arrived since the last check (see :func:`deferred_signals`)."""
+    signum = _signal_state["pending"]
+    if signum is not None:
+        _signal_state["pending"] = None
+        raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def interruptible():
+    """Within a :func:`deferred_signals` block: let a signal raise at once (for long computations)."""
+    was = _signal_state["now"]
+    _signal_state["now"] = True
+    try:
+        check_interrupt()
+        yield
+    finally:
+        _signal_state["now"] = was
+
+
+@contextlib.contextmanager
+def deferred_signals():
+    """SIGINT and SIGTERM set a flag that :func:`check_interrupt` turns into :class:`Interrupted`.
+
+    Main thread only (elsewhere a no-op); nests; restores the previous handlers on exit.
+    """
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+    try:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            previous[sig] = signal.signal(sig, _flag_signal)
+    except (ValueError, OSError):  # pragma: no cover
+        pass
+    _signal_state["depth"] += 1
+    try:
+        yield
+    finally:
+        _signal_state["depth"] -= 1
+        for sig, h in previous.items():
+            try:
+                signal.signal(sig, h)
+            except (ValueError, OSError):  # pragma: no cover
+                pass
+        if _signal_state["depth"] == 0 and not any(h is _flag_signal for h in previous.values()):
+            pending = _signal_state["pending"]
+            _signal_state["pending"] = None
+            if pending is not None:  # arrived after the last check: deliver it now
+                raise Interrupted(pending)
 
 
 def _install_sigterm():
