@@ -374,6 +374,19 @@ def _probe_directory(d: Path, label: str, shown) -> None:
         pass
 
 
+def _makedirs(d: Path) -> None:
+    """``mkdir -p`` that survives a concurrent remove of the same folder (another sweep's cleanup)."""
+    for _ in range(20):
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            return
+        except FileExistsError:  # it existed at mkdir and was gone at the re-check: try again
+            if d.exists() and not d.is_dir():
+                raise OutputError(f"{d} exists and is not a directory") from None
+            time.sleep(0.005)
+    d.mkdir(parents=True, exist_ok=True)
+
+
 def check_output_file(path, label: str = "output") -> Path:
     """Check, before any work, that ``path`` can be written as a file; returns the file that will be replaced.
 
@@ -411,7 +424,7 @@ def atomic_write(path, data: bytes) -> Path:
     (:class:`OutputError`).  Missing parent directories are created.  Returns the file written.
     """
     target = output_target(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    _makedirs(target.parent)
     try:
         mode = target.stat().st_mode & 0o7777
     except FileNotFoundError:
@@ -487,7 +500,7 @@ class ResultStore:
         """Create the directory (and parents) and mark it as the store's, after :meth:`check_owner`."""
         self.check_owner()
         try:
-            self.directory.mkdir(parents=True, exist_ok=True)
+            _makedirs(self.directory)
             if not (self.directory / MARKER).is_file():
                 atomic_write(self.directory / MARKER, b"granvisc results folder: per-block sweep results; "
                                                       b"safe to delete\n")
@@ -540,6 +553,8 @@ class ResultStore:
         rest = {k: v for k, v in result.items() if k not in arrays}
         doc = {"result": rest, "meta": meta or {}}
         j, z = self._paths(key)
+        if not (self.directory / MARKER).is_file():  # removed by another sweep's cleanup: still ours
+            self.claim()
         if arrays:
             buf = io.BytesIO()
             np.savez(buf, __json__=np.array(json.dumps(doc)), **arrays)
