@@ -16,13 +16,14 @@ from ._manifest import HERE, OUT_DIR, ROOT, content_hash, read_hashes, split
 SOURCES = (
     "symbols.py",
     "sonine.py",
+    "sonine_enskog.py",
     "sonine_codegen.py",
     "codegen.py",  # the printers and render() are reused
     "_sonine_manifest.py",
 )
 
 #: generated modules (relative to OUT_DIR)
-TARGETS = ("sonine.py", "sonine_mp.py")
+TARGETS = ("sonine.py", "sonine_mp.py", "sonine_enskog.py", "sonine_enskog_mp.py")
 
 
 def inputs_hash() -> str:

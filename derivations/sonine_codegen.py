@@ -19,6 +19,7 @@ import sympy as sp
 
 from . import _sonine_manifest as M
 from . import sonine as S
+from . import sonine_enskog as SE
 from .codegen import Function, _atomic_write, _FloatPrinter, _MpPrinter, render
 from .symbols import alpha, b1, b2, mu
 
@@ -100,6 +101,72 @@ def sonine_functions():
 
 
 MODULE_DOC = "Sonine-order matrix elements of the shear-viscosity problem (dilute, Maxwellian references)."
+ENSKOG_DOC = ("Enskog shift terms at Sonine order N and the homogeneous-state moments with Sonine coefficients "
+              "a_2..a_K\n(stages 3-4 of the Sonine-order issue; derivations/sonine_enskog.py).")
+
+
+ENSKOG_PAIR_DOC = """
+    Parameters
+    ----------
+    b_i, b_j : float or ndarray
+        Gaussian widths :math:`b = m/(2T)` of species i and j [1/velocity^2].
+    mu_ji : float or ndarray
+        :math:`\\\\mu_{ji} = m_j/(m_i+m_j)` [-].
+    alpha : float or ndarray
+        Restitution coefficient :math:`\\\\alpha_{ij}` [-]."""
+
+
+def _even_horner(expr):
+    """pi N(theta, A)/(theta^a (1+theta)^b) of derivations.sonine_enskog as PRE * Horner(A; Horner(theta)) / den."""
+    th, a_ = sp.Symbol("theta"), sp.Symbol("A")
+    e = sp.factor(expr / sp.pi)
+    if e == 0:
+        return sp.S.Zero
+    num, den = sp.fraction(sp.together(e))
+    poly = sp.Poly(sp.expand(num), a_)
+    out = sp.S.Zero
+    for c in poly.all_coeffs():
+        c = sp.horner(sp.expand(c), wrt=th) if c.has(th) else c
+        out = out * A_ + c.xreplace({th: THETA})
+    return PRE * out / den.xreplace({th: THETA, 1 + th: OPT})
+
+
+def enskog_functions():
+    n, K = S.NMAX, SE.KMAX
+    lam = tuple(_even_horner(e) for e in SE.lambda_cores(n))
+    k1, k2 = SE.collisional_moments(n)
+    if any(e != 0 for e in k1[1:] + k2[1:]):  # derivations.sonine_enskog: only X_{i,0} enters (22)
+        raise AssertionError(f"collisional transfer: higher Sonine moments do not vanish: {k1}, {k2}")
+    W = SE.moment_cores(K)
+    mom = tuple(_horner(c) for k in range(1, K + 1) for c in W[k])
+    M = SE.maxwell_moments(K)
+    width = 1 + 2 * (K - 1)
+    pair_args = ((b1, "b_i"), (b2, "b_j"), (mu, "mu_ji"), (alpha, "alpha"))
+    doc_args = ENSKOG_PAIR_DOC
+    return [
+        Function(
+            "lambda_sonine", pair_args, lam,
+            f"T_i Lambda~^p_ij per n_j sigma_ij^3 chi_ij, p < {n}: the shift term (C2) projected on V_xV_y S_p\n"
+            f"    (derivations.sonine_enskog.lambda_pair; p = 0 is (49)/(C6), granvisc._generated.pairs.lambda_pair).\n"
+            f"{doc_args}",
+            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA), ("pre", sp.pi)),
+        ),
+        Function(
+            "moments_sonine", pair_args, mom,
+            f"Collision moments int (b_i V^2)^k J_ij[f_i, f_j] per n_i n_j sigma_ij^2 chi_ij, k = 1..{K}, linear in\n"
+            f"    the Sonine coefficients a_m of f^(0) = f_M [1 + sum_m a_m S^(m)_(1/2)(b V^2)], m = 2..{K}.\n\n"
+            f"    Returns {K} x {width} values, index (k - 1)*{width} + r: r = 0 the Maxwellian value, r = m - 1\n"
+            f"    the coefficient of a_(i,m), r = {K - 1} + m - 1 that of a_(j,m)\n"
+            f"    (derivations.sonine_enskog.moment_cores).\n{doc_args}",
+            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
+                     ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
+        ),
+        Function(
+            "maxwell_moments", (), tuple(M[k, m] for k in range(K + 1) for m in range(K + 1)),
+            f"<x^k S^(m)_(1/2)(x)>_M, x = b V^2, k, m <= {K}, index k*{K + 1} + m\n"
+            f"    (derivations.sonine_enskog.maxwell_moments; exact rationals).",
+        ),
+    ]
 
 
 def _header(inputs, body, mp):
@@ -116,19 +183,31 @@ def _header(inputs, body, mp):
 
 def build() -> dict:
     inputs = M.inputs_hash()
-    fns = sonine_functions()
+    files = {}
+    for stem, fns, doc, consts in (
+        ("sonine", sonine_functions(), MODULE_DOC,
+         f"#: Sonine orders of tau_pair, tau_self, norms, dilation (p, q < NMAX)\nNMAX = {S.NMAX}\n"
+         f"#: orders of elastic_one_species\nNMAX_ELASTIC = {NMAX_ELASTIC}\n"),
+        ("sonine_enskog", enskog_functions(), ENSKOG_DOC,
+         f"#: Sonine orders of lambda_sonine (p < NMAX)\nNMAX = {S.NMAX}\n"
+         f"#: largest Sonine coefficient a_K of moments_sonine (moments k = 1..KMAX)\nKMAX = {SE.KMAX}\n"),
+    ):
+        files.update(_build_module(inputs, stem, fns, doc, consts))
+    return files
+
+
+def _build_module(inputs, stem, fns, doc, consts) -> dict:
     files = {}
     for mp in (False, True):
         printer = _MpPrinter() if mp else _FloatPrinter()
         imports = "from mpmath import mpf, pi, sqrt\n" if mp else "from numpy import pi, sqrt\n"
         names = ", ".join(repr(f.name) for f in fns)
         body = (
-            f'"""{MODULE_DOC}\n\nGenerated from the SymPy derivations; see derivations/sonine_codegen.py.\n"""\n\n'
-            f"{imports}\n__all__ = [{names}]\n\n#: Sonine orders of tau_pair, tau_self, norms, dilation (p, q < NMAX)\n"
-            f"NMAX = {S.NMAX}\n#: orders of elastic_one_species\nNMAX_ELASTIC = {NMAX_ELASTIC}\n\n\n"
+            f'"""{doc}\n\nGenerated from the SymPy derivations; see derivations/sonine_codegen.py.\n"""\n\n'
+            f"{imports}\n__all__ = [{names}]\n\n{consts}\n\n"
             + "\n\n".join(render(f, printer) for f in fns)
         )
-        files[f"sonine{'_mp' if mp else ''}.py"] = _header(inputs, body, mp) + body
+        files[f"{stem}{'_mp' if mp else ''}.py"] = _header(inputs, body, mp) + body
     return files
 
 
