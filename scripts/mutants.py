@@ -1,0 +1,191 @@
+"""The curated physics mutants of ``scripts/mutation.py``.
+
+Each mutant is one small source replacement (``old`` must occur exactly once in ``file``;
+``tests/test_mutation_harness.py`` checks that, so a mutant cannot go stale silently), the
+stage it hits, and the tests expected to kill it: ``tests`` (pytest arguments, run in the
+default suite's selection ``-m "not slow"``) and, for simulation mutants whose size is below
+the default runs' resolution, ``slow`` (pytest arguments run with ``-m slow`` if the default
+selection lets the mutant survive).  ``regen``: a derivation mutant; the harness regenerates
+``granvisc/_generated`` in the copy (``python -m derivations``) before testing.
+
+The sizes are deliberately small (mostly 1 %), the size of a plausible slip.
+"""
+
+#: selections of tests (pytest arguments)
+CUBATURE = ["tests/test_cubature.py"]
+THEORY = [  # (node ids, not -k: pytest's -k applies to every file of the command)
+    "tests/test_contact_independent.py",
+    "tests/test_cubature.py",
+    "tests/test_homogeneous.py",
+    "tests/test_limits.py",
+    "tests/test_stability.py::test_binary_nonuniform_alpha_agrees_with_50_digits",
+    "tests/test_stability.py::test_binary_agrees_with_50_digits",
+    "tests/test_stability.py::test_many_species_nonuniform_alpha_agree_with_50_digits",
+    "tests/test_stability.py::test_many_species_agree_with_50_digits",
+]
+ESMC_STAGES = [
+    "tests/test_esmc_validation.py", "-k",
+    "conserve or heating or frequency or pressure_is or loss_per_collision or plateau or extrapolate or signs "
+    "or (driven_homogeneous_state_binary and not slow)",
+]
+ESMC_SLOW = ["tests/test_esmc_validation.py", "-k", "rao_blackwellised or frequency_is_enskog_slow"]
+
+STAGES = ("derivation", "generated code", "kernel", "contact values", "homogeneous state",
+          "collision rule", "acceptance", "collisional transfer", "streaming/thermostat", "measurement", "estimator")
+
+
+def _m(name, stage, file, old, new, tests, slow=None, regen=False):
+    return dict(name=name, stage=stage, file=file, old=old, new=new, tests=tests, slow=slow, regen=regen)
+
+
+MUTANTS = [
+    # ------------------------------------------------------------------ derivations (regenerated)
+    _m("deriv-fourth-moment-cross-4pct", "derivation", "derivations/homogeneous.py",
+       "return C.scaled(C.weak_form(C.dpsi_fourth(), gs.sonine_pair()), 1)",
+       "return C.scaled(C.weak_form(C.dpsi_fourth(), gs.sonine_pair()), 1 + (1 - 2 * __import__('derivations.symbols').symbols.mu) / 25)",
+       CUBATURE, regen=True),
+    _m("deriv-cooling-prefactor-1pct", "derivation", "derivations/homogeneous.py",
+       "return C.scaled(core, -2 * b1 / 3)", "return C.scaled(core, -2 * b1 * 101 / 300)", CUBATURE, regen=True),
+    _m("deriv-energy-change-quadratic-term", "derivation", "derivations/collision.py",
+       "return -2 * A1 * SG * sV + A1**2 * SG**2", "return -2 * A1 * SG * sV + A1**2 * SG**2 * 99 / 100",
+       CUBATURE, regen=True),
+    _m("deriv-xy-change-1pct", "derivation", "derivations/collision.py",
+       "return (vx - A1 * SG * sx) * (vy - A1 * SG * sy) - vx * vy",
+       "return (vx - A1 * SG * sx) * (vy - A1 * SG * sy) * 101 / 100 - vx * vy", CUBATURE, regen=True),
+    _m("deriv-collisional-eta-j-factor", "derivation", "derivations/viscosity.py",
+       '"eta_j": C.scaled(k2, 2 * b2**2 * (1 - mu)),', '"eta_j": C.scaled(k2, 2 * b2**2 * (1 - mu) * 101 / 100),',
+       CUBATURE, regen=True),
+    # ------------------------------------------------------------------ generated code (hand edits)
+    # (each is also caught by the content-hash check, test_generated_code.py, which is left out here
+    # so that the table shows the physics test that kills it)
+    _m("gen-cooling-self-2/3", "generated code", "granvisc/_generated/fast.py",
+       "return ((2.0/3.0))*delta*sq0*sq1*(alpha + 1.0)/rb", "return ((2.0/3.03))*delta*sq0*sq1*(alpha + 1.0)/rb",
+       CUBATURE),
+    _m("gen-homogeneous-self-cumulant", "generated code", "granvisc/_generated/fast.py",
+       "((1.0/16.0))*x1,", "((1.0/16.2))*x1,", CUBATURE),
+    _m("gen-kinetic-pair-lambda", "generated code", "granvisc/_generated/fast.py",
+       "-(2.0/15.0)*pi*A*(-x5 + x9)/b_j,", "-(2.0/15.2)*pi*A*(-x5 + x9)/b_j,", CUBATURE),
+    _m("gen-viscosity-self-k", "generated code", "granvisc/_generated/fast.py",
+       "((2.0/15.0))*pi,", "((2.0/15.2))*pi,", CUBATURE),
+    _m("gen-pairs-pressure", "generated code", "granvisc/_generated/pairs.py",
+       "return ((1.0/6.0))*pi*(b_i + b_j)/(b_i*b_j)", "return ((1.0/6.06))*pi*(b_i + b_j)/(b_i*b_j)", CUBATURE),
+    _m("gen-pairs-lambda", "generated code", "granvisc/_generated/pairs.py",
+       "return -(2.0/15.0)*pi*mu_ji*(alpha + 1.0)*", "return -(2.0/15.2)*pi*mu_ji*(alpha + 1.0)*", CUBATURE),
+    # ------------------------------------------------------------------ homogeneous state (kernel, binary path)
+    _m("hom-cross-uses-alpha-ii", "homogeneous state", "granvisc/_kernel.py",
+       "homogeneous_pair(b0, b1, mu[1, 0], alpha[0, 1]", "homogeneous_pair(b0, b1, mu[1, 0], alpha[0, 0]", THEORY),
+    _m("hom-maxwell-cross-uses-alpha-jj", "homogeneous state", "granvisc/_kernel.py",
+       "b0, b1, mu[1, 0], alpha[0, 1], mu[0, 1], D01, rb0, rb1, r01)",
+       "b0, b1, mu[1, 0], alpha[1, 1], mu[0, 1], D01, rb0, rb1, r01)", THEORY),
+    _m("hom-D-wrong-mass-ratio", "homogeneous state", "granvisc/_kernel.py",
+       "D01 = 0.5 * m[0] * mu[1, 0] * expm1(r)", "D01 = 0.5 * m[0] * mu[0, 1] * expm1(r)", THEORY),
+    _m("hom-cumulant-matrix-wrong-coefficient", "homogeneous state", "granvisc/_kernel.py",
+       "a01 = nu[0, 1] * pej0", "a01 = nu[0, 1] * pei0", THEORY),
+    _m("hom-cooling-cumulants-swapped", "homogeneous state", "granvisc/_kernel.py",
+       "nu[1, 0] * (qz0 + qzi0 * c1 + qzj0 * c0)", "nu[1, 0] * (qz0 + qzi0 * c0 + qzj0 * c1)", THEORY),
+    _m("hom-many-species-cumulant-column", "homogeneous state", "granvisc/_kernel.py",
+       "Zc[i, j] += w * zj", "Zc[i, j] += w * zi", THEORY),
+    # ------------------------------------------------------------------ kernel (first order, assembly)
+    _m("kern-frequency-uses-x-i", "kernel", "granvisc/_kernel.py",
+       "nu[i, j] = x[j] * sig[i, j] * sig[i, j] * chi[i, j]", "nu[i, j] = x[i] * sig[i, j] * sig[i, j] * chi[i, j]",
+       THEORY),
+    _m("kern-viscosity-uses-alpha-ii", "kernel", "granvisc/_kernel.py", "a = alpha[i, j]", "a = alpha[i, i]", THEORY),
+    _m("kern-thermostat-term", "kernel", "granvisc/_kernel.py",
+       "tau[i, i] -= 0.5 * (1.0 + kappa) * zeta_mix", "tau[i, i] -= 0.5 * (1.0 + 0.98 * kappa) * zeta_mix", THEORY),
+    _m("kern-lambda-uses-x-i", "kernel", "granvisc/_kernel.py",
+       "rhs[i] -= n * x[j] * sig[i, j] ** 3 * chi[i, j] * lam / gamma[i]",
+       "rhs[i] -= n * x[i] * sig[i, j] ** 3 * chi[i, j] * lam / gamma[i]", THEORY),
+    _m("kern-bulk-cumulants-swapped", "kernel", "granvisc/_kernel.py",
+       "(k0 + kci * c[i] + kcj * c[j])", "(k0 + kci * c[j] + kcj * c[i])", THEORY),
+    _m("kern-collisional-coefficient-of-eta-j", "kernel", "granvisc/_kernel.py",
+       "kcoef[j] += pre * x[i] * kj", "kcoef[j] += pre * x[j] * kj", THEORY),
+    _m("kern-reduced-units-1pct", "kernel", "granvisc/_kernel.py",
+       "nu_ref = sqrt(pi) * sig[ref_a, ref_b] * sig[ref_a, ref_b] * v0",
+       "nu_ref = sqrt(pi) * sig[ref_a, ref_b] * sig[ref_a, ref_b] * v0 * 1.01", THEORY),
+    # ------------------------------------------------------------------ contact values (51)
+    _m("chi-geometric-size-mean", "contact values", "granvisc/contact.py",
+       "r = di * dj / (0.5 * (di + dj))", "r = di * dj / np.sqrt(di * dj)", THEORY),
+    _m("chi-beta-1pct", "contact values", "granvisc/contact.py",
+       "beta = (phi * m2 / m3)[..., None, None]", "beta = (1.01 * phi * m2 / m3)[..., None, None]", THEORY),
+    _m("chi-third-term-power", "contact values", "granvisc/contact.py",
+       "0.5 * (beta * r) ** 2 / one**3", "0.5 * (beta * r) ** 2 / one**2", THEORY),
+    _m("chi-second-moment-weights", "contact values", "granvisc/contact.py",
+       "m2 = np.sum(x * d**2, axis=-1)", "m2 = np.sum(x * x * d**2, axis=-1) / np.sum(x * x, axis=-1)", THEORY),
+    # ------------------------------------------------------------------ simulation: collision rule
+    _m("sim-rule-mass-factors-swapped", "collision rule", "esmc/collide.py",
+       "ck = muji * jmp", "ck = muij * jmp", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-rule-impulse-1pct", "collision rule", "esmc/collide.py",
+       "jmp = sg * opa * gsel", "jmp = sg * opa * gsel * 1.01", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-rule-shear-frame-sign", "collision rule", "esmc/collide.py",
+       "wx = il * (ex + gam * ey)", "wx = il * (ex - gam * ey)", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-rule-partner-z-sign", "collision rule", "esmc/collide.py",
+       "nlz = ulz + cl * wz", "nlz = ulz - cl * wz", ESMC_STAGES, ESMC_SLOW),
+    # ------------------------------------------------------------------ simulation: acceptance
+    _m("sim-accept-probability-1pct", "acceptance", "esmc/collide.py",
+       "pp = gp * igm", "pp = gp * igm * 1.01", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-accept-candidates-1pct", "acceptance", "esmc/collide.py",
+       "x = 0.25 * ni * pair[i, j, PR_RATE] * gm * dt + carry[i, j]",
+       "x = 0.2475 * ni * pair[i, j, PR_RATE] * gm * dt + carry[i, j]", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-accept-rate-chi-1pct", "acceptance", "esmc/state.py",
+       "pair[:, :, PR_RATE] = 4.0 * np.pi * sigma**2 * nj[None, :] * chi",
+       "pair[:, :, PR_RATE] = 4.04 * np.pi * sigma**2 * nj[None, :] * chi", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-accept-no-shear-shift", "acceptance", "esmc/collide.py",
+       "sh = shift * ex * ey", "sh = 0.0 * shift * ex * ey", ESMC_STAGES, ESMC_SLOW),
+    # ------------------------------------------------------------------ simulation: collisional transfer
+    _m("sim-transfer-factor-1pct", "collisional transfer", "esmc/collide.py",
+       "tfac = pair[i, j, PR_MRED] * pair[i, j, PR_ELL] * opa",
+       "tfac = pair[i, j, PR_MRED] * pair[i, j, PR_ELL] * opa * 1.01", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-transfer-rb-pxy-5pct", "collisional transfer", "esmc/collide.py",
+       "rb3 += w * ex * ey", "rb3 += 0.95 * w * ex * ey", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-transfer-literal-pxy-1pct", "collisional transfer", "esmc/collide.py",
+       "acc[A_PC70 + 3] += t * ex * ey", "acc[A_PC70 + 3] += 0.99 * t * ex * ey", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-transfer-length-1pct", "collisional transfer", "esmc/state.py",
+       "pair[:, :, PR_ELL] = 0.0 if dilute else sigma", "pair[:, :, PR_ELL] = 0.0 if dilute else 1.01 * sigma",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-transfer-rb-half-sphere", "collisional transfer", "esmc/collide.py",
+       "w = tfac * (min(pp, 1.0) * gp + min(pn, 1.0) * gn)", "w = tfac * (min(pp, 1.0) * gp + min(pn, 1.0) * gp)",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-transfer-normalisation-1pct", "collisional transfer", "esmc/advance.py",
+       "invc = 1.0 / (ntot * T_coll * dt)", "invc = 1.01 / (ntot * T_coll * dt)", ESMC_STAGES, ESMC_SLOW),
+    # ------------------------------------------------------------------ simulation: streaming / thermostat
+    _m("sim-stream-shear-1pct", "streaming/thermostat", "esmc/stream.py",
+       "return gam + a * dt", "return gam + 1.01 * a * dt", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-thermostat-exponent", "streaming/thermostat", "esmc/stream.py",
+       "return (1.0 + dissipated / e_after) ** 0.5", "return (1.0 + dissipated / e_after) ** 0.505",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-dissipation-1pct", "streaming/thermostat", "esmc/state.py",
+       "pair[:, :, PR_DISS] = (1.0 - alpha**2) * mij", "pair[:, :, PR_DISS] = 1.01 * (1.0 - alpha**2) * mij",
+       ESMC_STAGES, ESMC_SLOW),
+    # ------------------------------------------------------------------ simulation: measurement
+    _m("sim-measure-a-star-1pct", "measurement", "esmc/advance.py",
+       "row[S_ASTAR] += a / (cfg[CF_NUC] * np.sqrt(T_end))", "row[S_ASTAR] += 1.01 * a / (cfg[CF_NUC] * np.sqrt(T_end))",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-measure-kinetic-pressure-1pct", "measurement", "esmc/advance.py",
+       "row[S_PK + q] += masses[i] * tmp[q] * inv", "row[S_PK + q] += 1.01 * masses[i] * tmp[q] * inv",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-measure-zeta-1pct", "measurement", "esmc/advance.py",
+       "invz = 1.0 / (3.0 * ntot * T_coll * cfg[CF_H])", "invz = 1.0 / (3.03 * ntot * T_coll * cfg[CF_H])",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-measure-fourth-moment-1pct", "measurement", "esmc/advance.py",
+       "(v4 / ni) / (15.0 * T_end * T_end)", "(v4 / ni) / (15.15 * T_end * T_end)", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-measure-species-temperature-1pct", "measurement", "esmc/advance.py",
+       "row[S_SPECIES + i] += masses[i] * ti_over_m / T_end", "row[S_SPECIES + i] += 1.01 * masses[i] * ti_over_m / T_end",
+       ESMC_STAGES, ESMC_SLOW),
+    # ------------------------------------------------------------------ simulation: estimator
+    _m("sim-estimator-eta-3pct", "estimator", "esmc/estimate.py",
+       'out["eta"] = np.where(a > 0, -(out["pxy_kinetic"] + out["pxy_collisional"])',
+       'out["eta"] = 1.03 * np.where(a > 0, -(out["pxy_kinetic"] + out["pxy_collisional"])', ESMC_STAGES, ESMC_SLOW),
+    _m("sim-estimator-extrapolate-returns-eta0-plus-k", "estimator", "esmc/api.py",
+       'eta, eta_se, _, _ = fit_a2(a2, rv["eta"], rv["shear"])',
+       'eta, eta_se, _k, _ = fit_a2(a2, rv["eta"], rv["shear"]); eta = eta + _k', ESMC_STAGES, ESMC_SLOW),
+    _m("sim-estimator-window-includes-burn-in-bin", "estimator", "esmc/estimate.py",
+       "return (s_end - bin_width) >= burn_in", "return (s_end - 0.5 * bin_width) >= burn_in", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-estimator-stderr-ddof", "estimator", "esmc/estimate.py",
+       "v.std(axis=0, ddof=1) / np.sqrt(v.shape[0])", "v.std(axis=0, ddof=0) / np.sqrt(v.shape[0])",
+       ESMC_STAGES, ESMC_SLOW),
+    _m("sim-estimator-fit-weights", "estimator", "esmc/estimate.py",
+       "ws.append(1.0 / max(se, 1e-300) ** 2)", "ws.append(1.0 / max(se, 1e-300))", ESMC_STAGES, ESMC_SLOW),
+    _m("sim-estimator-cumulant-1pct", "estimator", "esmc/estimate.py",
+       "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.0)",
+       "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.01)", ESMC_STAGES, ESMC_SLOW),
+]
