@@ -25,9 +25,11 @@ import numpy as np
 
 from . import _numba
 from . import checkpoint as _ckpt
+from . import defaults as _defaults
 from .advance import IS_NBOUND, IS_NCAND, IS_NCOLL, IS_STEP, ST_GAM, ST_LAM, advance
 from .collide import PR_MUIJ, PR_MUJI, PR_RATE, PR_W0
-from .estimate import AVERAGED, ESTIMATORS, fit_a2, mean_stderr, replica_averages, timeseries, window_mask
+from .estimate import (AVERAGED, ESTIMATORS, eta_estimate, fit_a2, mean_stderr, replica_averages, resolve_estimator,
+                       timeseries, window_mask)
 from .measure import MEAS_ALL, MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA, species_v2
 from .state import EsmcWarning, State, System, build_system, make_config, new_state
 from .theory import theory_values
@@ -37,16 +39,11 @@ __all__ = ["simulate", "simulate_block", "combine", "SimulationResult", "Simulat
 
 VERSION = 2
 
-#: Default run parameters of :func:`simulate` (and of ``esmc run``).
-DEFAULTS = dict(
-    particles=20000,
-    replicas=8,
-    seed=1,
-    shear=0.1,
-    duration=60.0,
-    burn_in=5.0,
-    h=3e-3,
-)
+#: Default run parameters of :func:`simulate`, ``esmc run`` and ``esmc sweep``: :data:`esmc.defaults.RUN`
+#: (the one place they are set; the argparse defaults and help texts read it too).
+DEFAULTS = _defaults.RUN
+#: ``burn_in="auto"`` is never shorter than this [-, 1/nu].
+MIN_BURN_IN = 5.0
 
 #: Fraction of the particles of a species that may collide in one step before
 #: the run is refused: the ESMC splits streaming and collisions, an O(dt)
@@ -64,14 +61,14 @@ MAX_REPLICAS = 1_000_000
 #: Most time-series bins of one run.
 MAX_BINS = 1_000_000
 #: Target number of time-series bins of a run.
-TARGET_BINS = 400
+TARGET_BINS = _defaults.BINS
 #: Target wall time of one kernel call [s] (progress, Ctrl-C latency).
 CHUNK_SECONDS = 0.2
 #: ``h="auto"``: the largest fraction of a species' particles colliding per step
 #: (the paper's runs: 0.005-0.01), and never above the default h.
 AUTO_COLLISIONS_PER_STEP = 0.01
 #: ``burn_in="auto"``: this many of the slowest relaxation times (``relaxation_times``),
-#: and at least the default burn-in.
+#: and at least MIN_BURN_IN.
 AUTO_BURN_IN_TIMES = 5.0
 #: A measurement window shorter than this many relaxation times: warning.
 WARN_WINDOW_TIMES = 5.0
@@ -121,7 +118,22 @@ class SimulationResult:
     Attributes
     ----------
     eta, eta_stderr : float or None
-        :math:`\\eta^* = -P^*_{xy}/a^*` (64) [-]; ``None`` when the shear rate is 0.
+        :math:`\\eta^* = -P^*_{xy}/a^*` (64) [-] in the :math:`a^* \\to 0` limit of the estimator
+        (``estimator``; :mod:`esmc.estimate`); ``None`` when the shear rate is 0.  ``eta_stderr``
+        is its standard error over replicas (the spread of the replicas, propagated through
+        the extrapolation for ``"extrapolate"``): an estimate from few replicas, so use
+        ``eta_ci95``, not +-2 ``eta_stderr``, for an interval.
+    eta_ci95 : list of float or None
+        ``[lo, hi]``: 95 % confidence interval of :math:`\\eta^*`, Student t with ``eta_dof``
+        degrees of freedom (NaN for one replica).
+    eta_dof : float or None
+        Degrees of freedom of ``eta_stderr`` (R - 1 for the plateau, Welch-Satterthwaite for
+        the extrapolation).
+    eta_bias : float or None
+        Non-Newtonian bias the estimator removed: the plateau mean of all replicas minus
+        the reported :math:`\\eta^*` (0 for ``"plateau"``, which removes nothing).
+    eta_slope, eta_slope_stderr : float or None
+        :math:`k` of :math:`\\eta^*(a^*) = \\eta^*(0) + k a^{*2}` (``"extrapolate"``; NaN otherwise).
     eta_kinetic, eta_kinetic_stderr, eta_collisional, eta_collisional_stderr : float or None
         Kinetic (69) and collisional (70) parts [-].
     a_star : float
@@ -201,9 +213,14 @@ class SimulationResult:
     clipped_fraction: float = 0.0
     collision_fraction: float = float("nan")
     relaxation_time: float = float("nan")
+    eta_ci95: list | None = None
+    eta_dof: float | None = None
+    eta_bias: float | None = None
+    eta_slope: float | None = None
+    eta_slope_stderr: float | None = None
 
     JSON_KEYS = (
-        "eta", "eta_stderr", "eta_kinetic", "eta_kinetic_stderr", "eta_collisional",
+        "eta", "eta_stderr", "eta_ci95", "eta_dof", "eta_bias", "eta_slope", "eta_slope_stderr", "eta_kinetic", "eta_kinetic_stderr", "eta_collisional",
         "eta_collisional_stderr", "a_star", "gamma", "gamma_stderr", "c", "c_stderr", "zeta",
         "zeta_stderr", "pressure", "pressure_stderr", "pressure_kinetic", "pressure_collisional",
         "collisions_per_particle", "candidates", "collisions", "wall_seconds", "estimator",
@@ -421,6 +438,7 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
     system = build_system(mixture, particles)
     names, flags = _measure_flags(measure, system)
     shear_values, shears = _shear_list(shear, replicas)
+    estimator = resolve_estimator(estimator, len(shear_values) if min(shear_values) > 0 else 1)
     if estimator == "extrapolate" and (len(shear_values) < 2 or replicas // len(shear_values) < 2):
         raise ValueError(
             "estimator='extrapolate' needs two or more distinct shear rates with at least 2 replicas each"
@@ -475,7 +493,7 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
     slow = int(np.argmax(tau))
     transient = float(np.max(shears)) > 0 or bool(np.any(system.alpha < 1.0))
     if auto_burn:
-        burn_in = max(DEFAULTS["burn_in"], AUTO_BURN_IN_TIMES * tau_max) if transient else min(DEFAULTS["burn_in"], 1.0)
+        burn_in = max(MIN_BURN_IN, AUTO_BURN_IN_TIMES * tau_max) if transient else min(MIN_BURN_IN, 1.0)
         if burn_in >= duration:
             raise ValueError(
                 f"burn_in='auto' is {burn_in:.3g} collision times ({AUTO_BURN_IN_TIMES:g} x the relaxation time "
@@ -655,11 +673,11 @@ def simulate(
     duration: float = DEFAULTS["duration"],
     burn_in=DEFAULTS["burn_in"],
     h=DEFAULTS["h"],
-    estimator: str = "plateau",
+    estimator: str = DEFAULTS["estimator"],
     threads: int | None = None,
     progress: bool = False,
     checkpoint: str | None = None,
-    checkpoint_every: float = 60.0,
+    checkpoint_every: float = _defaults.CHECKPOINT_EVERY,
     resume: bool = False,
     keep_checkpoint: bool = False,
     theory: bool = True,
@@ -686,12 +704,12 @@ def simulate(
     shear : float or sequence of float
         Initial reduced shear rate :math:`a^*(0) = a/\\nu(T(0))` [-] (0: homogeneous
         state).  A sequence runs replica *r* at ``shear[r % len(shear)]``
-        (for ``estimator="extrapolate"``).
+        (for ``estimator="extrapolate"``).  Default ``(0.1, 0.2)`` (:mod:`esmc.defaults`).
     duration : float
         Run length in collision times :math:`s = \\int\\nu dt` [-].
     burn_in : float or "auto"
         Initial part of the run left out of the averages [-, in units of :math:`1/\\nu`].
-        ``"auto"``: 5 times the slowest relaxation time of the species
+        ``"auto"`` (default): 5 times the slowest relaxation time of the species
         (``relaxation_times``; long for a heavy species among light ones), at least 5.
     h : float or "auto"
         Time step :math:`\\nu\\Delta t` [-], held fixed while :math:`T` grows (the paper:
@@ -699,8 +717,9 @@ def simulate(
         5.4e-3 at Fig. 5's point).  ``"auto"``: the largest h <= 3e-3 at which no species
         has more than 1 % of its particles colliding per step (at equal temperatures
         and at the theory's stationary :math:`T_i/T`).
-    estimator : {"plateau", "extrapolate"}
-        See :mod:`esmc.estimate`.
+    estimator : {"auto", "plateau", "extrapolate"}
+        See :mod:`esmc.estimate`; ``"auto"`` (default): ``"extrapolate"`` for two or more
+        shear rates, else ``"plateau"``.
     threads : int, optional
         Threads for the replica loop, from 1 to the number numba may use
         (``NUMBA_NUM_THREADS``, normally the cores); default: all.
@@ -722,7 +741,7 @@ def simulate(
         Gaussian thermostat :math:`\\xi = \\zeta` (the paper's driven case).  ``False``
         runs without it (:math:`\\xi = 0`); only meaningful for elastic mixtures.
     bins : int, optional
-        Number of time-series bins (default 400).
+        Number of time-series bins (default :data:`esmc.defaults.BINS`).
     measure : str or sequence of str, optional
         Diagnostics to measure, among ``DIAGNOSTICS`` (``"eta"``, ``"pressure"``,
         ``"zeta"``, ``"gamma"``, ``"c"``, ``"literal"``); default all.  The others are
@@ -902,7 +921,7 @@ def _block_range(block, replicas):
 
 def simulate_block(mixture, *, block, particles=DEFAULTS["particles"], replicas=DEFAULTS["replicas"],
                    seed=DEFAULTS["seed"], shear=DEFAULTS["shear"], duration=DEFAULTS["duration"],
-                   burn_in=DEFAULTS["burn_in"], h=DEFAULTS["h"], estimator="plateau", thermostat=True, bins=None,
+                   burn_in=DEFAULTS["burn_in"], h=DEFAULTS["h"], estimator=DEFAULTS["estimator"], thermostat=True, bins=None,
                    measure=None, threads=None, max_steps=None) -> dict:
     """Run only the replicas ``block = (first, stop)`` of the run ``simulate(mixture, ...)`` would make.
 
@@ -1018,7 +1037,9 @@ def _result(mixture, system, params, shears, rv, cand, coll, raises, wall, theor
 
     sheared = bool(np.all(rv["shear"] > 0))
     eta = eta_se = etak = etak_se = etac = etac_se = None
+    est = {}
     if sheared and "eta" in names:
+        est = eta_estimate(rv["eta"], rv["a_star2"], rv["shear"], params["estimator"], _defaults.CONFIDENCE)
         if params["estimator"] == "extrapolate":
             a2 = rv["a_star2"]
             eta, eta_se, _, _ = fit_a2(a2, rv["eta"], rv["shear"])
@@ -1068,5 +1089,6 @@ def _result(mixture, system, params, shears, rv, cand, coll, raises, wall, theor
         pressure_stderr=p_se, pressure_kinetic=pk, pressure_collisional=pc, collisions_per_particle=float(cpp),
         candidates=candidates, collisions=collisions, wall_seconds=float(wall), theory=th, series=ts,
         replica_values=rv, params=params, estimator=params["estimator"], diagnostics=names, bound_raises=raises,
-        clipped_fraction=clipped, **extra,
+        clipped_fraction=clipped, eta_ci95=est.get("ci"), eta_dof=est.get("dof"), eta_bias=est.get("bias"),
+        eta_slope=est.get("slope"), eta_slope_stderr=est.get("slope_stderr"), **extra,
     )

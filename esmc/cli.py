@@ -3,8 +3,9 @@
 Examples
 --------
 ``esmc run``
-    A short default case (Fig. 5's point, seconds).
-``esmc run --mass-ratio 4 --size-ratio 1 --x1 0.5 --phi 0.2 --alpha 0.8 --particles 100000 --replicas 10 --seed 1 --json --out run.npz``
+    The default run (esmc.defaults: Fig. 5's point m1/m2 = 4, x1 = 1/2, phi = 0.2, alpha = 0.9;
+    replicas at a*(0) = 0.1 and 0.2, eta* extrapolated to a* -> 0; about a second).
+``esmc run --mass-ratio 4 --size-ratio 1 --x1 0.5 --phi 0.2 --alpha 0.9 --particles 100000 --replicas 10 --seed 1 --json --out run.npz``
     The paper's run size; JSON summary on stdout, results and time series in ``run.npz``.
 ``esmc run ... --resume``
     Continue a run that was interrupted (Ctrl-C, SIGTERM, kill -9) from its checkpoint.
@@ -38,8 +39,14 @@ import signal
 import sys
 import warnings
 
-#: Parameters of the short default case of ``esmc run`` (a few seconds on 2 cores).
-SHORT = dict(particles=5000, replicas=4, duration=20.0)
+from .defaults import CHECKPOINT_EVERY, MIXTURE, MIXTURE_LABEL, RUN
+
+
+def _g(v):
+    """A default as the help texts print it (numbers %g, sequences comma-separated)."""
+    if isinstance(v, (list, tuple)):
+        return ",".join(_g(x) for x in v)
+    return f"{v:g}" if isinstance(v, float) else str(v)
 
 
 def _floats(text):
@@ -69,29 +76,37 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="simulate one mixture and estimate eta*", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    g = r.add_argument_group("mixture (binary shorthand, the defaults are Fig. 5's point)")
-    g.add_argument("--mass-ratio", type=float, default=None, help="m1/m2 (default 4)")
-    g.add_argument("--size-ratio", type=float, default=None, help="sigma1/sigma2 (default 1)")
-    g.add_argument("--x1", type=float, default=None, help="mole fraction of species 1 (default 0.5)")
+    g = r.add_argument_group(f"mixture (binary shorthand, the defaults are {MIXTURE_LABEL}: "
+                             + ", ".join(f"{k} = {_g(v)}" for k, v in MIXTURE.items()) + ")")
+    g.add_argument("--mass-ratio", type=float, default=None, help=f"m1/m2 (default {_g(MIXTURE['mass_ratio'])})")
+    g.add_argument("--size-ratio", type=float, default=None,
+                   help=f"sigma1/sigma2 (default {_g(MIXTURE['size_ratio'])})")
+    g.add_argument("--x1", type=float, default=None, help=f"mole fraction of species 1 (default {_g(MIXTURE['x1'])})")
     g2 = r.add_argument_group("mixture (any number of species, instead of the shorthand)")
     g2.add_argument("--masses", type=_floats, default=None, help="comma-separated masses, e.g. 1 for one species")
     g2.add_argument("--diameters", type=_floats, default=None, help="comma-separated diameters")
     g2.add_argument("--fractions", type=_floats, default=None, help="comma-separated mole fractions")
-    r.add_argument("--phi", type=float, default=0.2, help="solid fraction (default 0.2)")
-    r.add_argument("--alpha", type=float, default=0.8, help="coefficient of restitution, all pairs (default 0.8)")
-    s = r.add_argument_group("simulation")
-    s.add_argument("--particles", type=int, default=None, help=f"particles per replica (default {SHORT['particles']})")
-    s.add_argument("--replicas", type=int, default=None, help=f"independent replicas (default {SHORT['replicas']})")
-    s.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    s.add_argument("--shear", type=_floats, default=None,
-                   help="initial reduced shear rate a*(0); comma-separated for several (default 0.05)")
-    s.add_argument("--duration", type=float, default=None,
-                   help=f"run length in collision times nu*t (default {SHORT['duration']:g})")
-    s.add_argument("--burn-in", type=_auto_or_float("--burn-in"), default=5.0,
-                   help="initial part left out of the averages, nu*t, or 'auto' (5 relaxation times) (default 5)")
-    s.add_argument("--time-step", dest="h", type=_auto_or_float("--time-step"), default=3e-3,
-                   help="nu*dt, or 'auto' (at most 1 %% of a species colliding per step) (default 3e-3)")
-    s.add_argument("--estimator", choices=("plateau", "extrapolate"), default="plateau")
+    r.add_argument("--phi", type=float, default=MIXTURE["phi"], help="solid fraction (default %(default)g)")
+    r.add_argument("--alpha", type=float, default=MIXTURE["alpha"],
+                   help="coefficient of restitution, all pairs (default %(default)g)")
+    s = r.add_argument_group("simulation (defaults: esmc.defaults.RUN, also those of esmc.simulate)")
+    s.add_argument("--particles", type=int, default=RUN["particles"], help="particles per replica (default %(default)s)")
+    s.add_argument("--replicas", type=int, default=RUN["replicas"], help="independent replicas (default %(default)s)")
+    s.add_argument("--seed", type=int, default=RUN["seed"], help="random seed (default %(default)s)")
+    s.add_argument("--shear", type=_floats, default=list(RUN["shear"]),
+                   help="initial reduced shear rate a*(0); comma-separated for several: replica r runs at the "
+                        f"(r mod n)-th (default {_g(RUN['shear'])})")
+    s.add_argument("--duration", type=float, default=RUN["duration"],
+                   help="run length in collision times nu*t (default %(default)g)")
+    s.add_argument("--burn-in", type=_auto_or_float("--burn-in"), default=RUN["burn_in"],
+                   help="initial part left out of the averages, nu*t, or 'auto' (5 relaxation times of the slowest "
+                        "species, at least 5) (default %(default)s)")
+    s.add_argument("--time-step", dest="h", type=_auto_or_float("--time-step"), default=RUN["h"],
+                   help="nu*dt, or 'auto' (at most 1 %% of a species colliding per step) (default %(default)g)")
+    s.add_argument("--estimator", choices=("auto", "plateau", "extrapolate"), default=RUN["estimator"],
+                   help="eta* estimator: 'extrapolate' fits eta0 + k a*^2 over the shear rates, 'plateau' averages "
+                        "one rate (biased by k a*^2), 'auto' is 'extrapolate' for two or more rates (default "
+                        "%(default)s)")
     s.add_argument("--measure", type=_names, default=None, metavar="NAMES",
                    help="diagnostics to measure, comma-separated among eta, pressure, zeta, gamma, c, literal "
                         "(default: all); the others are not computed")
@@ -105,7 +120,8 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--out", default=None, help="write results and time series to this .npz")
     o.add_argument("--checkpoint", default=None,
                    help="checkpoint file (default: OUT with .ckpt.npz, or .esmc_checkpoints/run-<hash>.ckpt.npz)")
-    o.add_argument("--checkpoint-every", type=float, default=30.0, help="seconds between checkpoints (default 30)")
+    o.add_argument("--checkpoint-every", type=float, default=CHECKPOINT_EVERY,
+                   help="seconds between checkpoints (default %(default)g)")
     o.add_argument("--resume", action="store_true", help="continue from the checkpoint if there is one")
     o.add_argument("--overwrite", action="store_true",
                    help="replace an existing --out file and start afresh over an existing checkpoint (without it "
@@ -138,13 +154,16 @@ def _sweep_parser(sub):
                    help=f"swept parameter ({', '.join(SHORTHAND)}, shear, particles, duration) or NAME=v1,v2,...; "
                         "repeat for a grid")
     s = w.add_argument_group("simulation (per point)")
-    s.add_argument("--particles", type=int, default=None, help="particles per replica (default 20000)")
-    s.add_argument("--replicas", type=int, default=None, help="replicas per point (default 8)")
-    s.add_argument("--duration", type=float, default=None, help="run length, nu*t (default 60)")
-    s.add_argument("--burn-in", type=_auto_or_float("--burn-in"), default=None, help="nu*t or 'auto' (default 5)")
+    # default None: a spec's [esmc] table may set them; unset, esmc.defaults.RUN applies (named in the help)
+    s.add_argument("--particles", type=int, default=None, help=f"particles per replica (default {_g(RUN['particles'])})")
+    s.add_argument("--replicas", type=int, default=None, help=f"replicas per point (default {_g(RUN['replicas'])})")
+    s.add_argument("--duration", type=float, default=None, help=f"run length, nu*t (default {_g(RUN['duration'])})")
+    s.add_argument("--burn-in", type=_auto_or_float("--burn-in"), default=None,
+                   help=f"nu*t or 'auto' (default {_g(RUN['burn_in'])})")
     s.add_argument("--time-step", dest="h", type=_auto_or_float("--time-step"), default=None,
-                   help="nu*dt or 'auto' (default 3e-3)")
-    s.add_argument("--shear", type=float, default=None, help="initial a*(0) (default 0.1)")
+                   help=f"nu*dt or 'auto' (default {_g(RUN['h'])})")
+    s.add_argument("--shear", type=_floats, default=None,
+                   help=f"initial a*(0), comma-separated for several (default {_g(RUN['shear'])})")
     s.add_argument("--measure", type=_names, default=None, metavar="NAMES", help="diagnostics (default all)")
     s.add_argument("--seed", type=int, default=None, help="sweep seed (default 1); point seeds derive from it")
     s.add_argument("--replicas-per-task", type=int, default=None,
@@ -269,9 +288,9 @@ def _mixture(args):
                                 fractions=args.fractions)
     return granvisc.Mixture(
         phi=args.phi, alpha=args.alpha,
-        mass_ratio=4.0 if args.mass_ratio is None else args.mass_ratio,
-        size_ratio=1.0 if args.size_ratio is None else args.size_ratio,
-        x1=0.5 if args.x1 is None else args.x1,
+        mass_ratio=MIXTURE["mass_ratio"] if args.mass_ratio is None else args.mass_ratio,
+        size_ratio=MIXTURE["size_ratio"] if args.size_ratio is None else args.size_ratio,
+        x1=MIXTURE["x1"] if args.x1 is None else args.x1,
     )
 
 
@@ -402,11 +421,11 @@ def run(args) -> int:
     mix = _mixture(args)
     progress = sys.stderr.isatty() if args.progress is None else bool(args.progress)
     kwargs = dict(
-        particles=SHORT["particles"] if args.particles is None else args.particles,
-        replicas=SHORT["replicas"] if args.replicas is None else args.replicas,
+        particles=args.particles,
+        replicas=args.replicas,
         seed=args.seed,
-        shear=_sim.DEFAULTS["shear"] if args.shear is None else (args.shear[0] if len(args.shear) == 1 else args.shear),
-        duration=SHORT["duration"] if args.duration is None else args.duration,
+        shear=args.shear[0] if len(args.shear) == 1 else args.shear,
+        duration=args.duration,
         burn_in=args.burn_in,
         h=args.h,
         estimator=args.estimator,

@@ -31,6 +31,27 @@ Two estimators of :math:`\\eta^* = -\\lim P^*_{xy}/a^*` (eq. (64)):
     by weighted least squares to :math:`\\eta_0 + k\\,a^{*2}` and :math:`\\eta_0` is
     reported (with the standard error from the fit).  Removes the
     :math:`O(a^{*2})` bias at the price of more noise.
+
+``"auto"`` (the default, :mod:`esmc.defaults`)
+    ``"extrapolate"`` when the run has two or more shear rates (the default
+    ``shear = (0.1, 0.2)``), else ``"plateau"``.
+
+Note (2026-12, ``benchmarks/bench_esmc_coverage.py``): the plateau biases quoted above
+were underestimated.  Measured against the exact dilute elastic value
+(:math:`\\eta^* = 5/8 \\times 1.016034`), the plateau at :math:`a^*(0) = 0.1` is low by
+0.7-1 % (:math:`k/\\eta^*(0) \\approx -0.8`), several times its own error bar at
+:math:`10^5` particles; the default is therefore the two-rate extrapolation.
+
+Error bars.  ``eta_stderr`` is the standard error of the reported :math:`\\eta^*` over
+replicas: for the plateau the spread of the per-replica values over :math:`\\sqrt R`; for
+the extrapolation the propagated error of the intercept,
+:math:`\\sqrt{\\sum_g c_g^2\\,\\mathrm{se}_g^2}` with :math:`\\eta_0 = \\sum_g c_g\\bar\\eta_g` over the
+shear groups.  Both are estimates from few replicas, so ``eta_ci95`` uses Student's t:
+:math:`R - 1` degrees of freedom for the plateau, the Welch-Satterthwaite number for the
+extrapolation (:func:`eta_estimate`).  The interval covers the noise and the
+:math:`O(a^{*2})` bias the extrapolation removes; it does not cover the :math:`O(a^{*4})`
+remainder, the time step and the finite particle number (checked below the error bar
+by the coverage benchmark).
 """
 
 from __future__ import annotations
@@ -54,7 +75,14 @@ from .measure import (
     S_ZETA_ACC,
 )
 
-ESTIMATORS = ("plateau", "extrapolate")
+ESTIMATORS = ("auto", "plateau", "extrapolate")
+
+
+def resolve_estimator(estimator: str, n_rates: int) -> str:
+    """``"auto"`` (the default) is ``"extrapolate"`` when the run has two or more shear rates, else ``"plateau"``."""
+    if estimator == "auto":
+        return "extrapolate" if n_rates >= 2 else "plateau"
+    return estimator
 
 
 def bin_means(series: np.ndarray):
@@ -183,6 +211,70 @@ def replica_averages(ts: dict, mask: np.ndarray) -> dict:
     out["c"] = cumulant(out["q"], out["gamma"])
     out["a_star2"] = np.ascontiguousarray(ts["a_star"][:, mask] ** 2).mean(axis=1)
     return out
+
+
+def _welch_dof(terms, counts):
+    """Welch-Satterthwaite degrees of freedom of a sum of independent variance terms ``c_g^2 se_g^2``."""
+    terms = np.asarray(terms, float)
+    den = float(np.sum(terms**2 / np.maximum(np.asarray(counts, float) - 1.0, 1.0)))
+    return float(np.sum(terms) ** 2 / den) if den > 0 else float("nan")
+
+
+def eta_estimate(values: np.ndarray, a2: np.ndarray, groups: np.ndarray, estimator: str,
+                 confidence: float = 0.95) -> dict:
+    """eta* from per-replica window averages, its standard error, degrees of freedom and confidence interval.
+
+    Parameters
+    ----------
+    values, a2, groups : ndarray (R,)
+        Per-replica window averages of :math:`-P^*_{xy}/a^*` and :math:`a^{*2}`, and the imposed
+        shear rate of each replica.
+    estimator : {"plateau", "extrapolate"}
+        (``"auto"`` resolved by :func:`resolve_estimator`).
+
+    Returns
+    -------
+    dict
+        ``eta``, ``stderr``, ``dof``, ``ci`` ([lo, hi], Student t at ``confidence``; NaN for one
+        replica), ``slope`` and ``slope_stderr`` (:math:`k`; NaN for the plateau), ``bias``
+        (what the extrapolation removed: the plateau mean of all replicas minus :math:`\\eta_0`;
+        0 for the plateau), ``plateau`` (the plateau mean of all replicas).
+    """
+    from scipy import stats
+
+    values = np.asarray(values, float)
+    plateau = float(values.mean())
+    if estimator == "extrapolate":
+        labels = np.unique(groups)
+        eta0, se, k, sek = fit_a2(a2, values, groups)
+        # eta0 = sum_g c_g mean_g: the weighted LS intercept is linear in the group means
+        xs, ws, ses, ns = [], [], [], []
+        for g in labels:
+            sel = groups == g
+            m, sg = mean_stderr(values[sel])
+            xs.append(a2[sel].mean())
+            ses.append(float(sg))
+            ws.append(1.0 / max(float(sg), 1e-300) ** 2)
+            ns.append(int(sel.sum()))
+        x, w = np.array(xs), np.array(ws)
+        A = np.stack([np.ones_like(x), x], axis=1)
+        cov = np.linalg.inv(A.T @ (w[:, None] * A))
+        c = (cov @ (A.T * w))[0]
+        dof = _welch_dof((c * np.array(ses)) ** 2, ns)
+        bias = plateau - eta0
+    else:
+        m, se = mean_stderr(values)
+        eta0, se = float(m), float(se)
+        k = sek = float("nan")
+        dof = float(values.size - 1)
+        bias = 0.0
+    if values.size >= 2 and np.isfinite(se) and np.isfinite(dof) and dof > 0:
+        q = float(stats.t.ppf(0.5 + 0.5 * confidence, dof))
+        ci = [eta0 - q * se, eta0 + q * se]
+    else:
+        ci = [float("nan"), float("nan")]
+    return dict(eta=float(eta0), stderr=float(se), dof=float(dof) if values.size >= 2 else float("nan"), ci=ci,
+                slope=float(k), slope_stderr=float(sek), bias=float(bias), plateau=plateau)
 
 
 def fit_a2(a2: np.ndarray, eta: np.ndarray, groups: np.ndarray):

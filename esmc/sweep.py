@@ -70,7 +70,7 @@ PER_POINT = ("shear", "particles", "replicas", "duration", "burn_in", "h")
 #: Settings of a sweep unless given (esmc.simulate's defaults).
 DEFAULT_SETTINGS = dict(
     particles=_api.DEFAULTS["particles"], replicas=_api.DEFAULTS["replicas"], duration=_api.DEFAULTS["duration"],
-    burn_in=_api.DEFAULTS["burn_in"], h=_api.DEFAULTS["h"], shear=_api.DEFAULTS["shear"], estimator="plateau",
+    burn_in=_api.DEFAULTS["burn_in"], h=_api.DEFAULTS["h"], shear=list(_api.DEFAULTS["shear"]), estimator=_api.DEFAULTS["estimator"],
     thermostat=True, bins=None, measure=None,
 )
 #: The ``[esmc]`` table may also hold these (how the sweep runs, not what a point is).
@@ -238,6 +238,10 @@ def assemble(points_info, store, *, sweep_seed, theory=True) -> tuple[dict, list
         for name in ("eta", "eta_kinetic", "eta_collisional"):
             row[name] = _err(getattr(res, name))
             row[f"{name}_err"] = _err(getattr(res, f"{name}_stderr"))
+        ci = res.eta_ci95 or [None, None]
+        row["eta_ci95_lo"], row["eta_ci95_hi"] = _err(ci[0]), _err(ci[1])
+        row["eta_bias_removed"] = _err(res.eta_bias)
+        row["estimator"] = res.estimator
         row["a_star"] = res.a_star
         for i in range(s):
             row[f"gamma_{i + 1}"] = float(res.gamma[i])

@@ -1,0 +1,49 @@
+"""The one set of defaults of esmc: :func:`esmc.simulate`, ``esmc run``, ``esmc sweep`` and their help texts read them here.
+
+Why these values (measured: ``benchmarks/bench_esmc_coverage.py``, ``benchmarks/bench_esmc_estimator.py``):
+
+``shear = (0.1, 0.2)`` with ``estimator = "auto"`` (= ``"extrapolate"`` for two or more rates)
+    Half of the replicas start at :math:`a^*(0) = 0.1`, half at 0.2; the window averages of
+    :math:`-P^*_{xy}/a^*` are fitted to :math:`\\eta_0 + k\\,a^{*2}` and :math:`\\eta_0` is
+    reported.  The plateau at one rate carries the non-Newtonian bias :math:`k a^{*2}`,
+    -0.7 % at :math:`a^* \\approx 0.1` for one dilute elastic species and several times more
+    at strong dissipation; the two-rate line removes it (and reports what it removed,
+    ``eta_bias``) at the price of ~2x the noise of the plateau at 0.1.
+``burn_in = "auto"``
+    5 relaxation times of the slowest species (``esmc.api.relaxation_times``), at least 5.
+``particles = 5000, replicas = 8, duration = 40``
+    A run of about a second on 2 cores at Fig. 5's point, with ~1.5 % standard error;
+    errors fall as 1/sqrt(particles x replicas x duration).
+"""
+
+from __future__ import annotations
+
+__all__ = ["RUN", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL"]
+
+try:  # the mixture shared with granvisc (granvisc.defaults), named after its figure
+    from granvisc.defaults import FIG5_MIXTURE as _FIG5
+except ImportError:  # pragma: no cover - a granvisc without the defaults module
+    _FIG5 = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
+
+#: Default mixture of ``esmc run`` (keyword arguments of granvisc.Mixture).
+MIXTURE = dict(_FIG5)
+#: How the help texts name it.
+MIXTURE_LABEL = "Fig. 5's point"
+
+#: Run parameters of :func:`esmc.simulate`, ``esmc run`` and ``esmc sweep`` (per point).
+RUN = dict(
+    particles=5000,
+    replicas=8,
+    seed=1,
+    shear=(0.1, 0.2),
+    duration=40.0,
+    burn_in="auto",
+    h=3e-3,
+    estimator="auto",
+)
+#: Seconds between checkpoints (``checkpoint_every=``, ``--checkpoint-every``).
+CHECKPOINT_EVERY = 60.0
+#: Time-series bins of a run.
+BINS = 400
+#: Level of the confidence interval ``eta_ci95``.
+CONFIDENCE = 0.95
