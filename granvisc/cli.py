@@ -170,6 +170,8 @@ def cmd_sweep(a) -> int:
     out = Path(a.out or spec.get("out", "sweep.csv"))
     results = Path(a.results or run.get("results", str(out) + ".parts"))
     # every output checked before any work (a bad path is one line, not a traceback after the sweep)
+    if out.suffix.lower() == ".parquet":
+        raise runner.OutputError(f"--out {out}: give the CSV name; the .parquet file is written beside it")
     runner.check_output_file(out, "--out")
     runner.check_output_file(out.with_suffix(".parquet"), "--out (its .parquet)")
     runner.check_output_dir(results, "--results")

@@ -933,6 +933,9 @@ def write_table(table: dict, path, *, parquet: bool | None = None, header: Itera
         The files written.
     """
     path = Path(path)
+    if path.suffix.lower() == ".parquet" and (parquet is None or parquet):
+        raise OutputError(f"output {path}: give the CSV name (e.g. {path.with_suffix('.csv').name}); the Parquet "
+                          "file is written beside it, and would overwrite the CSV of this name")
     cols = list(table)
     if not cols:
         raise ValueError("table has no columns")

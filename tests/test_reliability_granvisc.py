@@ -502,3 +502,8 @@ def test_14_many_species_single_point_is_fast_and_the_same_on_both_engines():
     gv.shear_viscosity(gv.Mixture(masses=rng.uniform(0.5, 2, 60), phi=0.2, alpha=0.9))
     # the python engine takes ~10 s for 60 species (s^3 from 0.37 s at s = 20); compiled ~0.05 s
     assert time.perf_counter() - t0 < 5.0
+
+
+def test_fuzz_found_a_parquet_out_name_would_overwrite_its_csv(tmp_path, capsys):
+    assert cli.main([*SWEEP, "--out", str(tmp_path / "g.parquet")]) == 2
+    assert "CSV name" in capsys.readouterr().err and not list(tmp_path.iterdir())
