@@ -1,4 +1,4 @@
-"""Shear viscosity beyond the first Sonine approximation (dilute; stage 2 of the Sonine-order issue).
+"""Shear viscosity beyond the first Sonine approximation (stages 2-4 of the Sonine-order issue).
 
 The first-order distribution is expanded in N Sonine polynomials
 (Chapman-Cowling Ch. 7; Garzo-Dufty PRE 59, 5895 (1999))
@@ -18,34 +18,50 @@ N_p and the dilation matrix are generated (``granvisc/_generated/sonine.py``, de
 ``derivations/sonine.py``); D is the time derivative through T and the thermostat term of (1)
 acting on f^(1) (its p = q = 0 element is the -(1/2)(xi + zeta) of (46)).
 
-Conventions (stage 2):
+Dense mixtures (stage 3): the right-hand side of row (i, p) is
+:math:`\\delta_{p0}/T_i - \\sum_j\\tilde\\Lambda^p_{ij}`, the shift term (C2) projected on
+:math:`V_xV_yS_p` (``granvisc/_generated/sonine_enskog.py``; p = 0 is (49)), and the collisional
+transfer is (50) with the order-N :math:`\\eta^k_i`: the f^(1) part of (22) has the weight
+:math:`\\Theta(\\hat\\sigma\\cdot g)(\\hat\\sigma\\cdot g)^2\\hat\\sigma_x\\hat\\sigma_y`, even in
+:math:`\\hat\\sigma`, whose hemisphere integral is a polynomial of degree two in g, so only
+:math:`X_{i,0}` enters (derived in ``derivations/sonine_enskog.py``; the codegen asserts the
+q >= 1 moments vanish).  The pressure is (36).
 
-* **Dilute only** (phi = 0): the Enskog shift terms (49) and the collisional transfer (50) at
-  order N are stage 3.  A mixture with phi > 0 is refused.
-* **Reference distributions.**  The homogeneous state (gamma_i, c_i, zeta) is the library's
-  (:func:`granvisc.homogeneous_state`, the K = 2 convention).  With ``cumulants=True`` the
-  c_i corrections of (C7)-(C8) are kept in the leading (p = q = 0) block, exactly as in (46),
-  and the higher blocks use Maxwellian references (c_i = 0 there: they are O(c) corrections
-  to O(N >= 2) terms).  With ``cumulants=False`` everything is at c_i = 0.  At N = 1 both are
-  today's (46).
+Conventions:
+
+* **Reference distributions.**  ``cumulants=False``: Maxwellian f^(0) everywhere.
+  ``cumulants=True`` (= 2): the homogeneous state (gamma_i, c_i, zeta) is the library's
+  (:func:`granvisc.homogeneous_state`, linear in c_i = 2 a_{i,2}).  ``cumulants=K`` (3..KMAX):
+  the homogeneous state with a_{i,2}..a_{i,K} of :func:`homogeneous_state_sonine` (gamma_i and
+  zeta^(0) from it).  In every case the c_i = 2a_{i,2} corrections of (C7)-(C8) and of (50)
+  are kept in the leading (p = q = 0) block only, exactly as in (46); the higher blocks,
+  the p >= 1 rows of the right-hand side (Lambda~^p and the streaming term, whose p >= 1
+  projections would carry O(c_i) fourth-moment terms) use Maxwellian references, and
+  a_{i,3..K} enter only through gamma_i and zeta^(0).  At N = 1 with a bool, today's (46).
 
 The library never imports SymPy; everything here is NumPy, vectorized over parameter points.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
 from . import status as _st
 from ._generated import pairs as _P
 from ._generated import sonine as _S
+from ._generated import sonine_enskog as _E
 from .mixture import Mixture
 from .viscosity import THERMOSTATS, Result, homogeneous_state, shear_viscosity
 
-__all__ = ["NMAX", "kinetic_viscosity_sonine", "shear_viscosity_sonine"]
+__all__ = ["NMAX", "KMAX", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
+           "shear_viscosity_sonine"]
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
 NMAX = _S.NMAX
+#: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
+KMAX = _E.KMAX
 
 
 def _pair_blocks(b_i, b_j, mu_ji, mu_ij, alpha, n):
@@ -69,14 +85,15 @@ def _c_terms(fn, b_i, b_j, mu_ji, alpha):
     return np.array([fn(float(p), float(q), float(u), float(a)) for p, q, u, a in zip(b_i, b_j, mu_ji, alpha)]).T
 
 
-def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True):
+def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True, dens=None):
     """The sN x sN matrix and right-hand side of the order-n system, per unit number density.
 
     Parameters
     ----------
     m, x, d : (P, s) masses, mole fractions, diameters; chi, alpha : (P, s, s);
-    gamma, c : (P, s) temperature ratios and cumulants (K = 2 state); zeta : (P,) the common
-    cooling rate zeta^(0)/n at T = 1; kappa : (P,) xi/zeta; n : Sonine order (1..NMAX).
+    gamma, c : (P, s) temperature ratios and cumulants c_i = 2 a_{i,2}; zeta : (P,) the common
+    cooling rate zeta^(0)/n at T = 1; kappa : (P,) xi/zeta; n : Sonine order (1..NMAX);
+    dens : (P,) number density n (T = 1 units; None or 0: dilute, no shift term).
 
     Returns
     -------
@@ -116,6 +133,14 @@ def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True)
                              + 0.5 * zeta[:, None, None] * dil)
     rhs = np.zeros((P, s, n))
     rhs[:, :, 0] = 1.0 / gamma
+    if dens is not None and np.any(dens > 0):
+        # (B7) projected on V_xV_yS_p: - sum_j Lambda~^p_ij, T_i Lambda~^p_ij = n_j sigma^3 chi lambda_p
+        for i in range(s):
+            for j in range(s):
+                mu_ji = m[:, j] / (m[:, i] + m[:, j])
+                lam = np.array(np.broadcast_arrays(*_E.lambda_sonine(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
+                               dtype=float)[:n].T  # (P, n)
+                rhs[:, i, :] -= (dens * x[:, j] * sig[:, i, j] ** 3 * chi[:, i, j] / gamma[:, i])[:, None] * lam
     return M.reshape(P, s * n, s * n), rhs.reshape(P, s * n)
 
 
@@ -136,90 +161,350 @@ def _nu_ref(m, d, ref):
     return np.sqrt(np.pi) * sig * sig * v0
 
 
-def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str = "driven", cumulants: bool = True,
-                             *, state: Result | None = None):
-    """Dilute kinetic viscosity at Sonine order ``sonine`` (this module's own solver, any N incl. 1).
+def _density(x, d, phi):
+    """Number density n at phi = (pi/6) n sum_i x_i sigma_i^3 (diameters in their own units)."""
+    return phi / (np.pi / 6.0 * np.sum(x * d**3, axis=1))
+
+
+def _order_of(cumulants):
+    """``cumulants`` as the largest Sonine coefficient K kept in f^(0).
+
+    False/0 -> 0 (Maxwellian), True/1 -> 2 (a_2 only, the library's state; 0/1 as
+    :func:`granvisc.validate.strict_bool` reads them), an integer K in [2, KMAX] -> a_2..a_K.
+    """
+    if isinstance(cumulants, (bool, np.bool_)):
+        return 2 if cumulants else 0
+    if isinstance(cumulants, (int, np.integer)):
+        k = int(cumulants)
+        if k in (0, 1):
+            return 2 * k
+        if 2 <= k <= KMAX:
+            return k
+    raise ValueError(f"cumulants must be False, True (a_2 only) or an integer K in [2, {KMAX}] (a_2..a_K); "
+                     f"got {cumulants!r}")
+
+
+# ------------------------------------------------------------------ stage 4: homogeneous state with a_2..a_K
+@dataclass
+class SonineState:
+    """Homogeneous state (35) with Sonine coefficients a_{i,2}..a_{i,K} (:func:`homogeneous_state_sonine`).
+
+    Attributes
+    ----------
+    gamma : (..., s) temperature ratios T_i/T; a : (..., s, K - 1) a_{i,2}..a_{i,K} (empty for K = 0);
+    c : (..., s) c_i = 2 a_{i,2} of (43); zeta : (...) zeta* = zeta^(0)/nu; status : (...) int;
+    K : the order; mixture : the mixture.
+    """
+
+    gamma: np.ndarray
+    a: np.ndarray
+    c: np.ndarray
+    zeta: np.ndarray
+    status: np.ndarray
+    K: int
+    mixture: Mixture | None = field(default=None, repr=False)
+
+
+def _moments(b_i, b_j, mu_ji, alpha, K):
+    """(K, 2K - 1, P) collision moments of moments_sonine, cut to a_2..a_K (KMAX layout -> K layout)."""
+    t = np.array(np.broadcast_arrays(*_E.moments_sonine(b_i, b_j, mu_ji, alpha)), dtype=float)
+    W = t.reshape((KMAX, 2 * KMAX - 1) + t.shape[1:])[:K]
+    cols = [0] + list(range(1, K)) + list(range(KMAX, KMAX + K - 1))
+    return W[:, cols]
+
+
+def _kstate_eval(m, x, w, alpha, logt, K):
+    """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
+
+    The moment equations (35) times (b_iV^2)^k, k = 1..K (derivations/sonine_enskog.py):
+    :math:`-k\\zeta_i\\langle x^k\\rangle_i = \\sum_j n_j\\sigma_{ij}^2\\chi_{ij}W^{ij}_k(a)`, with
+    :math:`\\zeta_i = -\\frac23\\sum_jn_j\\sigma_{ij}^2\\chi_{ij}W^{ij}_1(a)` (k = 1, :math:`\\langle x\\rangle = 3/2`).
+    Linearized as today's K = 2 convention: the product
+    :math:`\\zeta_i\\langle x^k\\rangle_i = [\\zeta_i^{(0)} + \\delta\\zeta_i(a)][M_{k0} + \\sum_mM_{km}a_{i,m}]`
+    keeps :math:`\\zeta_i^{(0)}M_{km}a_{i,m} + M_{k0}\\delta\\zeta_i` and drops :math:`\\delta\\zeta_i\\,a`; the
+    collision moments are linear in a (products a_{i,m}a_{j,l} not derived).  Linear in a at fixed gamma.
+    """
+    P, s = m.shape
+    e = np.exp(logt)
+    gamma = e / np.sum(x * e, axis=1, keepdims=True)
+    b = m / (2.0 * gamma)
+    Mm = np.array(_E.maxwell_moments(), dtype=float).reshape(KMAX + 1, KMAX + 1)
+    nk = K - 1  # unknowns per species
+    Z0 = np.zeros((P, s))
+    Zl = np.zeros((P, s, s, nk))  # d zeta_i / d a_{l,m}
+    L0 = np.zeros((P, s, K))  # sum_j w W_k (value), k = 1..K
+    Ll = np.zeros((P, s, K, s, nk))
+    for i in range(s):
+        for j in range(s):
+            mu_ji = m[:, j] / (m[:, i] + m[:, j])
+            W = _moments(b[:, i], b[:, j], mu_ji, alpha[:, i, j], K)  # (K, 2K-1, P)
+            wij = w[:, i, j]
+            L0[:, i, :] += (wij * W[:, 0]).T
+            Ll[:, i, :, i, :] += np.moveaxis(wij * W[:, 1:K], -1, 0)
+            Ll[:, i, :, j, :] += np.moveaxis(wij * W[:, K:], -1, 0)
+    Z0 = -2.0 / 3.0 * L0[:, :, 0]
+    Zl = -2.0 / 3.0 * Ll[:, :, 0]
+    if K < 2:
+        return gamma, np.zeros((P, s, 0)), Z0
+    A = np.zeros((P, s, nk, s, nk))
+    r = np.zeros((P, s, nk))
+    for i in range(s):
+        for kk, k in enumerate(range(2, K + 1)):
+            A[:, i, kk] = Ll[:, i, k - 1] + k * Mm[k, 0] * Zl[:, i]
+            A[:, i, kk, i, :] += k * Z0[:, i, None] * Mm[k, 2:K + 1][None, :]
+            r[:, i, kk] = -(L0[:, i, k - 1] + k * Z0[:, i] * Mm[k, 0])
+    a = np.linalg.solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk, 1))[..., 0].reshape(P, s, nk)
+    zeta = Z0 + np.einsum("pilm,plm->pi", Zl, a)
+    return gamma, a, zeta
+
+
+def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
+                             maxiter: int = 50) -> SonineState:
+    """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K} (stage 4 of the Sonine-order issue).
+
+    K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants
+    False/True; ``a = c/2``); K in 3..KMAX solves the moment equations of :func:`_kstate_eval` for
+    the temperature ratios (equal partial cooling rates, Newton in ln(T_i/T_s) from the K = 2 root,
+    finite-difference Jacobian) and the a_{i,m} (linear at fixed ratios).  One species: no root.
+    """
+    if not isinstance(mixture, Mixture):
+        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
+    K = _order_of(K)
+    base = homogeneous_state(mixture, cumulants=K >= 2, engine=engine, on_failure=on_failure)
+    m, x, d, chi, alpha, phi = _flat(mixture)
+    P, s = m.shape
+    shape = mixture.shape
+    if K <= 2:
+        a = (np.asarray(base.c)[..., None] / 2.0) if K == 2 else np.zeros(shape + (s, 0))
+        return SonineState(gamma=base.gamma, a=a, c=np.asarray(base.c), zeta=base.zeta, status=base.status, K=K,
+                           mixture=mixture)
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    w = x[:, None, :] * sig**2 * chi
+    g0 = np.reshape(base.gamma, (P, s)).astype(float)
+    status = np.array(np.reshape(base.status, (P,)), copy=True)
+    ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
+    logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
+    logt = logt - logt[:, -1:]
+    nu = np.sqrt(np.sum(w, axis=(1, 2)) / np.min(m, axis=1))  # a frequency scale for the residual
+    converged = np.ones(P, dtype=bool) if s == 1 else np.zeros(P, dtype=bool)
+    if s > 1:
+        h = 1e-7
+        for _ in range(maxiter):
+            _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
+            F = z[:, :-1] - z[:, -1:]
+            J = np.empty((P, s - 1, s - 1))
+            for k in range(s - 1):
+                lt = logt.copy()
+                lt[:, k] += h
+                _, _, zh = _kstate_eval(m, x, w, alpha, lt, K)
+                J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
+            step = np.linalg.solve(J, -F[..., None])[..., 0]
+            step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
+            logt[:, :-1] += np.where(converged[:, None], 0.0, step)
+            converged |= np.max(np.abs(step), axis=1) < 1e-13
+            if np.all(converged | ~ok):
+                break
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
+        converged &= np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu
+    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K)
+    zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference)
+    good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))
+    status = np.where(ok & ~good, status | _st.NO_CONVERGENCE, status)
+    status = np.where(good & np.any(np.abs(2.0 * a[:, :, 0]) > 0.5, axis=1), status | _st.LARGE_CUMULANT, status)
+    bad = _st.fatal(status)
+    if np.any(bad) and on_failure == "raise":
+        raise _st.NoPhysicalSolution(f"{int(np.sum(bad))} point(s) without a homogeneous state at K = {K}; "
+                                     "pass on_failure='nan'")
+    gamma = np.where(bad[:, None], np.nan, gamma)
+    a = np.where(bad[:, None, None], np.nan, a)
+    zeta = np.where(bad, np.nan, zeta)
+    return SonineState(gamma=gamma.reshape(shape + (s,)), a=a.reshape(shape + (s, K - 1)),
+                       c=2.0 * a[:, :, 0].reshape(shape + (s,)), zeta=zeta.reshape(shape),
+                       status=status.reshape(shape), K=K, mixture=mixture)
+
+
+def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
+    """A SonineState of order K: computed, or converted from / checked against the one given."""
+    if state is None:
+        return homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
+    if isinstance(state, SonineState):
+        if state.K != K:
+            raise ValueError(f"state has K = {state.K}; this call has cumulants of order K = {K}")
+        return state
+    if isinstance(state, Result):
+        if K > 2 or state.cumulants != (K == 2):
+            raise ValueError(f"state was computed with cumulants={state.cumulants}; this call needs K = {K} "
+                             "(pass a SonineState from homogeneous_state_sonine)")
+        s = mixture.s
+        a = np.asarray(state.c)[..., None] / 2.0 if K == 2 else np.zeros(mixture.shape + (s, 0))
+        return SonineState(gamma=state.gamma, a=a, c=np.asarray(state.c), zeta=state.zeta, status=state.status,
+                           K=K, mixture=state.mixture)
+    raise TypeError(f"state must be a granvisc Result or a SonineState; got {type(state).__name__}")
+
+
+# ------------------------------------------------------------------ the order-N solve, dense
+def _solve(mixture, n, thermostat, K, st):
+    """The order-n system at every point: dict of reduced outputs, shape (P, ...)."""
+    m, x, d, chi, alpha, phi = _flat(mixture)
+    P, s = m.shape
+    gamma = np.reshape(st.gamma, (P, s)).astype(float)
+    c = np.reshape(st.c, (P, s)).astype(float) if K >= 2 else np.zeros((P, s))
+    nu_ref = _nu_ref(m, d, mixture.reference)
+    zeta = np.reshape(st.zeta, (P,)) * nu_ref  # zeta^(0)/n at T = 1
+    kappa = np.full(P, THERMOSTATS[thermostat])
+    dens = _density(x, d, phi)
+    ok = np.all(np.isfinite(gamma), axis=1) & np.isfinite(zeta)
+    etai = np.full((P, s), np.nan)
+    eta_c = np.full(P, np.nan)
+    p_star = np.full(P, np.nan)
+    singular = np.zeros(P, dtype=bool)
+    if np.any(ok):
+        Mx, rhs = sonine_matrix(m[ok], x[ok], d[ok], chi[ok], alpha[ok], gamma[ok], c[ok], zeta[ok], kappa[ok], n,
+                                K >= 2, dens[ok])
+        cond = np.linalg.cond(Mx)
+        sing = ~(cond < 1e14)
+        Mx[sing] = np.eye(s * n)  # solved apart; flagged below
+        X = np.linalg.solve(Mx, rhs[..., None])[..., 0].reshape(-1, s, n)
+        e = x[ok] * gamma[ok] ** 2 * X[:, :, 0] * nu_ref[ok, None]
+        e[sing] = np.nan
+        etai[ok] = e
+        singular[np.flatnonzero(ok)[sing]] = True
+        ec, pc = _transfer(m[ok], x[ok], d[ok], chi[ok], alpha[ok], gamma[ok], c[ok], dens[ok], e, nu_ref[ok])
+        eta_c[ok] = ec
+        p_star[ok] = pc
+    eta_k = etai.sum(axis=1)
+    return dict(eta_k=eta_k, etai=etai, eta_c=eta_c, pressure=p_star, singular=singular)
+
+
+def _transfer(m, x, d, chi, alpha, gamma, c, dens, etai, nu_ref):
+    """(eta_c*, p*) of (50), (36) at every point (pair terms per point: granvisc._generated.pairs is scalar code).
+
+    :math:`\\eta^c = \\sum_{ij}\\chi_{ij}\\sigma_{ij}^3(1+\\alpha_{ij})[n_jk_i\\eta^k_i + n_ik_j\\eta^k_j
+    + m_i\\mu_{ji}\\sigma_{ij}n_in_j(\\mathrm{bulk}_0 + \\mathrm{bulk}_ic_i + \\mathrm{bulk}_jc_j)]` over all
+    ordered pairs (``collisional_viscosity_pair``'s docstring); only X_{i,0} enters at any order.
+    """
+    P, s = m.shape
+    b = m / (2.0 * gamma)
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    eta_c = np.zeros(P)
+    p_c = np.zeros(P)
+    for p in range(P):
+        if dens[p] == 0.0:
+            continue
+        kco = np.zeros(s)
+        bulk = 0.0
+        for i in range(s):
+            for j in range(s):
+                mu_ji = m[p, j] / (m[p, i] + m[p, j])
+                a = alpha[p, i, j]
+                ki, kj, k0, kci, kcj = _P.collisional_viscosity_pair(float(b[p, i]), float(b[p, j]), float(mu_ji),
+                                                                     float(a))
+                pre = chi[p, i, j] * sig[p, i, j] ** 3 * (1.0 + a)
+                kco[i] += pre * x[p, j] * ki
+                kco[j] += pre * x[p, i] * kj
+                bulk += pre * m[p, i] * mu_ji * sig[p, i, j] * x[p, i] * x[p, j] * (k0 + kci * c[p, i] + kcj * c[p, j])
+                pp = _P.pressure_pair(float(b[p, i]), float(b[p, j]), float(mu_ji), float(a))
+                p_c[p] += dens[p] * pre * m[p, i] * mu_ji * x[p, i] * x[p, j] * pp
+        eta_c[p] = dens[p] * np.dot(kco, etai[p]) + dens[p] ** 2 * bulk * nu_ref[p]
+    return eta_c, 1.0 + p_c
+
+
+def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str = "driven", cumulants=True,
+                             *, state=None):
+    """Kinetic viscosity at Sonine order ``sonine`` (this module's own solver, any N incl. 1; dense too).
 
     Returns
     -------
     (eta_k, eta_k_species, state): reduced :math:`\\eta_k^*` of shape ``mixture.shape``, the species
-    shares (..., s), and the homogeneous state used (a :class:`granvisc.Result`).
+    shares (..., s), and the homogeneous state used (a :class:`granvisc.Result` for a bool
+    ``cumulants`` computed here, else a :class:`SonineState`).
     """
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
-    n = int(sonine)
-    if not 1 <= n <= NMAX or n != sonine:
-        raise ValueError(f"sonine must be an integer in [1, {NMAX}]; got {sonine!r}")
+    n = _check_order(sonine)
     if thermostat not in THERMOSTATS:
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
-    m, x, d, chi, alpha, phi = _flat(mixture)
-    if np.any(phi > 0):
-        raise NotImplementedError("Sonine orders beyond the first are implemented for phi = 0 only (stage 2); "
-                                  "the Enskog terms (49), (50) at order N are the next stage")
-    if state is None:
-        state = homogeneous_state(mixture, cumulants=cumulants, on_failure="nan")
-    P, s = m.shape
-    gamma = np.reshape(state.gamma, (P, s)).astype(float)
-    c = np.reshape(state.c, (P, s)).astype(float) if cumulants else np.zeros((P, s))
-    nu_ref = _nu_ref(m, d, mixture.reference)
-    zeta = np.reshape(state.zeta, (P,)) * nu_ref  # zeta^(0)/n at T = 1
-    kappa = np.full(P, THERMOSTATS[thermostat])
-    ok = np.all(np.isfinite(gamma), axis=1) & np.isfinite(zeta)
-    etai = np.full((P, s), np.nan)
-    if np.any(ok):
-        M, rhs = sonine_matrix(m[ok], x[ok], d[ok], chi[ok], alpha[ok], gamma[ok], c[ok], zeta[ok], kappa[ok], n,
-                               cumulants)
-        X = np.linalg.solve(M, rhs[..., None])[..., 0].reshape(-1, s, n)
-        etai[ok] = x[ok] * gamma[ok] ** 2 * X[:, :, 0] * nu_ref[ok, None]
-    eta_k = etai.sum(axis=1)
-    return eta_k.reshape(mixture.shape), etai.reshape(mixture.shape + (s,)), state
+    K = _order_of(cumulants)
+    if state is None and K <= 2:
+        state = homogeneous_state(mixture, cumulants=K == 2, on_failure="nan")
+    st = _state_for(mixture, K, state, on_failure="nan")
+    out = _solve(mixture, n, thermostat, K, st)
+    s = mixture.s
+    return out["eta_k"].reshape(mixture.shape), out["etai"].reshape(mixture.shape + (s,)), state if state is not None else st
 
 
-def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven", cumulants: bool = True, *,
+def _check_order(sonine):
+    if isinstance(sonine, bool) or not isinstance(sonine, (int, np.integer)) or not 1 <= int(sonine) <= NMAX:
+        raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
+    return int(sonine)
+
+
+def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven", cumulants=True, *,
                            rtol: float = 1e-6, engine: str = "auto", on_failure: str = "raise",
-                           state: Result | None = None) -> Result:
-    """:func:`granvisc.shear_viscosity` at Sonine order ``sonine`` (1 = today's result, bit for bit).
+                           state=None) -> Result:
+    """:func:`granvisc.shear_viscosity` at Sonine order ``sonine`` (1 with a bool ``cumulants`` = today's result, bit for bit).
 
     Parameters
     ----------
     sonine : int or "auto"
-        1 delegates to :func:`granvisc.shear_viscosity` (identical result).  2..NMAX: the order-N
-        system of this module (phi = 0 only, for now).  ``"auto"``: raise the order until
-        successive eta differ by at most ``rtol`` (relative) at every point, up to NMAX (points
-        that have not converged by then get the ``NO_CONVERGENCE`` status bit).
+        1 with ``cumulants`` False/True delegates to :func:`granvisc.shear_viscosity` (identical
+        result).  2..NMAX: the order-N system of this module (dilute and dense).  ``"auto"``: raise
+        the order until successive eta differ by at most ``rtol`` (relative) at every point, up to
+        NMAX (points that have not converged by then get the ``NO_CONVERGENCE`` status bit).
+    cumulants : bool or int
+        False: Maxwellian f^(0); True (= 2): a_2 only, the library's state; K in 3..KMAX: the
+        homogeneous state with a_2..a_K (:func:`homogeneous_state_sonine`; see the module
+        docstring for what enters the viscosity).
     rtol : float
         Convergence tolerance of ``sonine="auto"``.
+    state : Result or SonineState, optional
+        A homogeneous state computed before (Result for bool ``cumulants``).
 
     Returns
     -------
     Result
-        As :func:`granvisc.shear_viscosity`; at phi = 0, eta = eta_kinetic, eta_collisional = 0, p* = 1.
+        As :func:`granvisc.shear_viscosity` (``c`` = 2 a_{i,2}).
     """
-    if sonine == 1 or (isinstance(sonine, (int, np.integer)) and not isinstance(sonine, bool) and int(sonine) == 1):
-        return shear_viscosity(mixture, thermostat, cumulants, engine=engine, on_failure=on_failure, state=state)
-    if state is None:
-        state = homogeneous_state(mixture, cumulants=cumulants, engine=engine, on_failure=on_failure)
-    status = np.array(state.status, copy=True)
+    K = _order_of(cumulants)
+    if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
+        raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
+    if sonine != "auto":
+        _check_order(sonine)
+    if sonine != "auto" and int(sonine) == 1 and K <= 2 and not isinstance(state, SonineState):
+        return shear_viscosity(mixture, thermostat, K == 2, engine=engine, on_failure=on_failure, state=state)
+    if not isinstance(mixture, Mixture):
+        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
+    if thermostat not in THERMOSTATS:
+        raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
+    st = _state_for(mixture, K, state, engine=engine, on_failure=on_failure)
+    status = np.array(np.reshape(st.status, (mixture.size,)), copy=True)
     if sonine == "auto":
-        prev, _, _ = kinetic_viscosity_sonine(mixture, 1, thermostat, cumulants, state=state)
-        done = np.zeros(mixture.shape, dtype=bool)
+        prev = _solve(mixture, 1, thermostat, K, st)
+        done = np.zeros(mixture.size, dtype=bool)
         for n in range(2, NMAX + 1):
-            eta, etai, _ = kinetic_viscosity_sonine(mixture, n, thermostat, cumulants, state=state)
-            done = np.abs(eta - prev) <= rtol * np.abs(eta)
-            prev = eta
+            out = _solve(mixture, n, thermostat, K, st)
+            eta_p, eta = prev["eta_k"] + np.nan_to_num(prev["eta_c"]), out["eta_k"] + np.nan_to_num(out["eta_c"])
+            done = np.abs(eta - eta_p) <= rtol * np.abs(eta)
+            prev = out
             if np.all(done | ~np.isfinite(eta)):
                 break
+        eta = out["eta_k"] + np.nan_to_num(out["eta_c"])
         status = np.where(done | ~np.isfinite(eta), status, status | _st.NO_CONVERGENCE)
     else:
-        if isinstance(sonine, bool) or not isinstance(sonine, (int, np.integer)):
-            raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
-        eta, etai, _ = kinetic_viscosity_sonine(mixture, int(sonine), thermostat, cumulants, state=state)
-    status = np.where(np.isfinite(eta) & ~(eta > 0), status | _st.NEGATIVE_ETA_K, status)
+        out = _solve(mixture, int(sonine), thermostat, K, st)
+    eta_k, eta_c = out["eta_k"], np.where(_density(*_flat(mixture)[1:3], _flat(mixture)[5]) > 0, out["eta_c"], 0.0)
+    eta = eta_k + eta_c
+    status = np.where(out["singular"], status | _st.SINGULAR, status)
+    status = np.where(np.isfinite(eta_k) & ~(eta_k > 0), status | _st.NEGATIVE_ETA_K, status)
+    status = np.where(np.isfinite(eta) & (eta_k > 0) & ~(eta > 0), status | _st.NEGATIVE_ETA, status)
     bad = _st.fatal(status)
     if np.any(bad) and on_failure == "raise":
         raise _st.NoPhysicalSolution(f"{int(np.sum(bad))} point(s) without a physical solution at Sonine order "
                                      f"{sonine!r}; pass on_failure='nan'")
-    eta = np.where(bad, np.nan, eta)
-    return Result(eta=eta, eta_kinetic=eta, eta_kinetic_species=etai, eta_collisional=np.zeros_like(eta),
-                  gamma=state.gamma, c=state.c, zeta=state.zeta, pressure=np.ones_like(eta), status=status,
-                  thermostat=thermostat, cumulants=bool(cumulants), mixture=mixture)
+    shape, s = mixture.shape, mixture.s
+    nanif = lambda v: np.where(bad, np.nan, v).reshape(shape)  # noqa: E731
+    return Result(eta=nanif(eta), eta_kinetic=nanif(eta_k),
+                  eta_kinetic_species=np.where(bad[:, None], np.nan, out["etai"]).reshape(shape + (s,)),
+                  eta_collisional=nanif(eta_c), gamma=st.gamma, c=st.c, zeta=st.zeta,
+                  pressure=out["pressure"].reshape(shape), status=status.reshape(shape), thermostat=thermostat,
+                  cumulants=K >= 2, mixture=mixture)

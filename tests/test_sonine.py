@@ -344,8 +344,9 @@ def test_inelastic_sequence_and_auto():
     assert np.all(r.status & gv.status.NO_CONVERGENCE)  # not reachable with N <= 6
 
 
-def test_dense_is_refused_for_now():
-    with pytest.raises(NotImplementedError):
-        GS.shear_viscosity_sonine(_binary(phi=0.1), sonine=2)
+def test_invalid_orders_are_refused():
     with pytest.raises(ValueError):
         GS.kinetic_viscosity_sonine(_binary(), GS.NMAX + 1)
+    for bad in (GS.KMAX + 1, -1, 2.0, "2", None):
+        with pytest.raises(ValueError):
+            GS.shear_viscosity_sonine(_binary(), sonine=2, cumulants=bad)
