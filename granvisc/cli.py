@@ -16,10 +16,12 @@ import numpy as np
 
 from . import __version__
 from . import status as _st
+from .defaults import FIG5_MIXTURE
 from .mixture import Mixture
 from .viscosity import shear_viscosity
 
-DEFAULTS = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
+#: the default mixture (Fig. 5's point, shared with ``esmc run``): read by the arguments and their help
+DEFAULTS = dict(FIG5_MIXTURE)
 SWEEPABLE = ("mass_ratio", "size_ratio", "x1", "phi", "alpha")
 OUTPUT_COLUMNS = ("eta", "eta_kinetic", "eta_collisional", "zeta", "pressure")
 
@@ -33,14 +35,14 @@ def _floats(text):
 
 def _mixture_args(p):
     g = p.add_argument_group("mixture (binary shorthand, or --masses/--diameters/--fractions for any s)")
-    g.add_argument("--mass-ratio", type=float, help="m1/m2 > 0 (default 4)")
-    g.add_argument("--size-ratio", type=float, help="sigma1/sigma2 > 0 (default 1)")
-    g.add_argument("--x1", type=float, help="mole fraction of species 1 in [0, 1] (default 0.5)")
+    g.add_argument("--mass-ratio", type=float, help=f"m1/m2 > 0 (default {DEFAULTS['mass_ratio']:g})")
+    g.add_argument("--size-ratio", type=float, help=f"sigma1/sigma2 > 0 (default {DEFAULTS['size_ratio']:g})")
+    g.add_argument("--x1", type=float, help=f"mole fraction of species 1 in [0, 1] (default {DEFAULTS['x1']:g})")
     g.add_argument("--masses", type=_floats, help="comma-separated masses, e.g. 4,1,2")
     g.add_argument("--diameters", type=_floats, help="comma-separated diameters")
     g.add_argument("--fractions", type=_floats, help="comma-separated mole fractions (sum 1)")
-    g.add_argument("--phi", type=float, help="total solid fraction in [0, 0.6) (default 0.2)")
-    g.add_argument("--alpha", type=float, help="restitution coefficient in (0, 1] (default 0.9)")
+    g.add_argument("--phi", type=float, help=f"total solid fraction in [0, 0.6) (default {DEFAULTS['phi']:g})")
+    g.add_argument("--alpha", type=float, help=f"restitution coefficient in (0, 1] (default {DEFAULTS['alpha']:g})")
     t = p.add_argument_group("theory")
     t.add_argument("--thermostat", choices=("driven", "free"), default="driven",
                    help="driven: Gaussian thermostat xi = zeta (default); free: free cooling, xi = 0")
