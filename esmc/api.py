@@ -438,7 +438,7 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
     system = build_system(mixture, particles)
     names, flags = _measure_flags(measure, system)
     shear_values, shears = _shear_list(shear, replicas)
-    estimator = resolve_estimator(estimator, len(shear_values) if min(shear_values) > 0 else 1)
+    estimator = resolve_estimator(estimator, len(shear_values) if min(shear_values) > 0 else 1, replicas)
     if estimator == "extrapolate" and (len(shear_values) < 2 or replicas // len(shear_values) < 2):
         raise ValueError(
             "estimator='extrapolate' needs two or more distinct shear rates with at least 2 replicas each"
@@ -496,7 +496,7 @@ def plan(mixture, *, particles, replicas, seed, shear, duration, burn_in, h, est
         burn_in = max(MIN_BURN_IN, AUTO_BURN_IN_TIMES * tau_max) if transient else min(MIN_BURN_IN, 1.0)
         if burn_in >= duration:
             raise ValueError(
-                f"burn_in='auto' is {burn_in:.3g} collision times ({AUTO_BURN_IN_TIMES:g} x the relaxation time "
+                f"run too short for burn_in='auto': it is {burn_in:.3g} collision times ({AUTO_BURN_IN_TIMES:g} x the relaxation time "
                 f"{tau_max:.3g} of species {slow}), longer than duration {duration:g}; raise duration"
             )
 

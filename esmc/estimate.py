@@ -78,10 +78,11 @@ from .measure import (
 ESTIMATORS = ("auto", "plateau", "extrapolate")
 
 
-def resolve_estimator(estimator: str, n_rates: int) -> str:
-    """``"auto"`` (the default) is ``"extrapolate"`` when the run has two or more shear rates, else ``"plateau"``."""
+def resolve_estimator(estimator: str, n_rates: int, replicas: int = 2**62) -> str:
+    """``"auto"`` (the default) is ``"extrapolate"`` when the run has two or more shear rates with at least
+    2 replicas each, else ``"plateau"`` (a tiny run of 2-3 replicas: the mean over its rates, not bias-corrected)."""
     if estimator == "auto":
-        return "extrapolate" if n_rates >= 2 else "plateau"
+        return "extrapolate" if n_rates >= 2 and replicas // max(n_rates, 1) >= 2 else "plateau"
     return estimator
 
 
@@ -254,7 +255,7 @@ def eta_estimate(values: np.ndarray, a2: np.ndarray, groups: np.ndarray, estimat
             m, sg = mean_stderr(values[sel])
             xs.append(a2[sel].mean())
             ses.append(float(sg))
-            ws.append(1.0 / max(float(sg), 1e-300) ** 2)
+            ws.append(1.0 / max(float(sg), 1e-150) ** 2)
             ns.append(int(sel.sum()))
         x, w = np.array(xs), np.array(ws)
         A = np.stack([np.ones_like(x), x], axis=1)
@@ -290,6 +291,9 @@ def fit_a2(a2: np.ndarray, eta: np.ndarray, groups: np.ndarray):
     labels = np.unique(groups)
     if labels.size < 2:
         raise ValueError("the extrapolate estimator needs replicas at two or more shear rates")
+    eta = np.asarray(eta, float)
+    if np.all(eta == eta.ravel()[0]):  # e.g. eta_c* = 0 exactly in the Boltzmann limit (phi = 0)
+        return float(eta.ravel()[0]), 0.0, 0.0, 0.0
     xs, ys, ws = [], [], []
     for g in labels:
         sel = groups == g
@@ -298,7 +302,7 @@ def fit_a2(a2: np.ndarray, eta: np.ndarray, groups: np.ndarray):
         m, se = mean_stderr(eta[sel])
         xs.append(a2[sel].mean())
         ys.append(m)
-        ws.append(1.0 / max(se, 1e-300) ** 2)
+        ws.append(1.0 / max(float(se), 1e-150) ** 2)
     x = np.array(xs)
     y = np.array(ys)
     w = np.array(ws)

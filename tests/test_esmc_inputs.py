@@ -13,7 +13,8 @@ import esmc
 pytestmark = [pytest.mark.esmc, pytest.mark.numba]
 
 MIX = granvisc.Mixture(mass_ratio=2.0, phi=0.2, alpha=0.8)
-OK = dict(particles=400, replicas=2, duration=12.0, burn_in=1.0, theory=False)
+# shear=0.1: one rate (the plateau), as these checks were written for; the default is two rates
+OK = dict(particles=400, replicas=2, duration=12.0, burn_in=1.0, shear=0.1, theory=False)
 
 
 def run(mix=MIX, **kw):

@@ -121,7 +121,7 @@ def test_mass_ratio_1e3_slow_relaxation_is_detected_and_auto_burn_in_handles_it(
     mix = granvisc.Mixture(mass_ratio=1e-3, x1=0.5, phi=0.2, alpha=0.8)
     kw = dict(particles=1000, replicas=4, shear=0.0, theory=True)
     with pytest.warns(esmc.EsmcWarning, match=r"species 1 \(m_i/m_a = 1e\+03\) relaxes its velocities in ~23"):
-        esmc.simulate(mix, duration=20.0, **kw)
+        esmc.simulate(mix, duration=20.0, burn_in=5.0, **kw)
     r = esmc.simulate(mix, duration=400.0, burn_in="auto", **kw)
     assert r.params["burn_in"] == pytest.approx(A.AUTO_BURN_IN_TIMES * r.relaxation_time) and r.relaxation_time > 20
     th = r.theory
