@@ -589,16 +589,19 @@ def test_binary_cumulants_have_the_theory_signs():
 @pytest.mark.parametrize("kw,shear", HEATING)
 def test_rao_blackwellised_transfer_xy_equals_the_literal_one_slow(kw, shear):
     """The xy component of the Rao-Blackwellised transfer (what eta_c* uses) against the literal (70)
-    (whose work closes the energy balance exactly, above): same expectation; with 16 x 4000
-    particles over 100 collision times the comparison resolves ~0.5 % (K stderr)."""
-    d, share, r = _heating_balance(kw, particles=4000, replicas=16, duration=100.0, shear=shear)
+    (whose work closes the energy balance exactly, above): same expectation.  The literal sum over
+    accepted collisions is noisy (~2.5 % per replica here), so with 32 x 4000 particles over 100
+    collision times the comparison resolves 1-2 % (K stderr, asserted < 2 %): it kills an error of
+    the audit's size (5 %) in the xy component alone; an error shared by all components is what the
+    pressure (36) check resolves to 0.3 %."""
+    d, share, r = _heating_balance(kw, particles=4000, replicas=32, duration=100.0, shear=shear)
     assert abs(d.mean()) <= K * d.std(ddof=1) / np.sqrt(d.size) + 1e-3
     ts = r.series
     ds = np.diff(np.concatenate([[0.0], ts["s"]]))
     q = np.sum(ts["pxy_collisional"] * ds, 1) / np.sum(ts["pxy_collisional_accepted"] * ds, 1) - 1
     se = q.std(ddof=1) / np.sqrt(q.size)
     print(f"RB / literal P^c_xy - 1 = {q.mean():+.2e} +- {se:.1e}")
-    assert K * se < 0.01
+    assert K * se < 0.02
     assert abs(q.mean()) <= K * se, q
 
 
@@ -606,7 +609,7 @@ def test_rao_blackwellised_transfer_xy_equals_the_literal_one_slow(kw, shear):
 @pytest.mark.parametrize("kw", EQUILIBRIUM + [dict(masses=[1.0], phi=0.45)])
 def test_equilibrium_collision_frequency_is_enskog_slow(kw):
     got, se, want, s = _collision_rate(kw, particles=10000, replicas=8, duration=40.0)
-    assert K * se < 0.002 * want
+    assert K * se < 0.0025 * want  # 0.25 %: binomial noise of ~2e6 collisions per species pair
     assert abs(got - want) <= K * se + want / 10000
 
 
