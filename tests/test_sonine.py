@@ -350,3 +350,215 @@ def test_invalid_orders_are_refused():
     for bad in (GS.KMAX + 1, -1, 2.0, "2", None):
         with pytest.raises(ValueError):
             GS.shear_viscosity_sonine(_binary(), sonine=2, cumulants=bad)
+
+
+# ================================================================== stage 3: dense (Enskog) at order N
+from granvisc._generated import sonine_enskog as FE  # noqa: E402
+from granvisc._generated import sonine_enskog_mp as QE  # noqa: E402
+
+
+def _cub_grid(orders=(8, 8, 10, 16)):
+    """Nodes of tests/_cubature.py (another engineer's deterministic rule, read-only): exact for the
+    polynomial integrands below (degree <= 14 in y and |g|, <= 13 in u, trigonometric degree <= 13)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    import _cubature
+
+    return _cubature._grid(*orders)
+
+
+def _physical(grid, b_i, b_j):
+    y, r, s, w = grid
+    B = b_i + b_j
+    g = np.zeros_like(y)
+    g[:, 2] = r / np.sqrt(b_i * b_j / B)
+    y = y / np.sqrt(B)
+    return y + (b_j / B) * g, y - (b_i / B) * g, s, w
+
+
+def _dot(a, b):
+    return np.einsum("ij,ij->i", a, b)
+
+
+def _scalar_sonine(m, x):
+    """S^(m)_{1/2}(x) by its explicit sum (Chapman-Cowling 7.51,3; independent of the derivation's)."""
+    return sum((-x) ** r * math.gamma(m + 1.5) / (math.factorial(r) * math.factorial(m - r) * math.gamma(r + 1.5))
+               for r in range(m + 1))
+
+
+def _lambda_by_cubature(b_i, b_j, mu_ji, alpha, grid):
+    """T_i Lambda~^p_ij per n_j sigma^3 chi from the defining integral (C2) with psi_p = V_xV_yS_p(b_iV^2).
+
+    Isotropy as in tests/_cubature.py (Q_{ab,c,d} = A d_ab d_cd + C (d_ac d_bd + d_ad d_bc), xyyx component
+    C = (3 Q_{ab,ab} - Q_{aa,cc})/30), the gradient d f_j/dV_2x = -2 b_j V_2x f_j and the prefactor -2 b_i.
+    """
+    V1, V2, s, w = _physical(grid, b_i, b_j)
+    sg = _dot(s, V1 - V2)
+    V1p = V1 - (mu_ji * (1 + alpha) * sg)[:, None] * s
+    x1, x1p = b_i * _dot(V1, V1), b_i * _dot(V1p, V1p)
+    out = []
+    for p in range(N):
+        Sp, Spp = _laguerre(p, x1), _laguerre(p, x1p)
+        q2 = _dot(V1p, s) * _dot(V1p, V2) * Spp - _dot(V1, s) * _dot(V1, V2) * Sp
+        q1 = (_dot(V1p, V1p) * Spp - _dot(V1, V1) * Sp) * _dot(s, V2)
+        out.append(-2 * b_i * np.dot(w, sg * (-2 * b_j) * (3 * q2 - q1) / 30))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("point", [(0.9, 1.2, 0.55, 0.7), (1.0, 1.0, 0.5, 0.8)])
+def test_lambda_sonine_against_cubature_of_c2(point):  # ~3.5 s each (655k nodes)
+    bi, bj, mji, a = point
+    want = _lambda_by_cubature(bi, bj, mji, a, _cub_grid())
+    mpmath.mp.dps = 50
+    exact = np.array([float(v) for v in QE.lambda_sonine(*(mpmath.mpf(v) for v in point))])
+    # an exact rule of a polynomial integrand vs the 50-digit twin: rounding only (the gain - loss difference of
+    # the p = 5 integrand cancels in the cubature too), measured 4e-14 of the largest element
+    np.testing.assert_allclose(want, exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
+    got = np.array(FE.lambda_sonine(bi, bj, mji, a))
+    # the float rendering: the A-Horner polynomial of p = 5 cancels, measured 3.3e-11 at point0 (stage 5)
+    np.testing.assert_allclose(got, want, rtol=3e-10)
+    from granvisc._generated import pairs as P
+
+    assert got[0] == pytest.approx(P.lambda_pair(bi, bj, mji, a), rel=1e-14)  # p = 0 is (49)/(C6)
+
+
+@pytest.mark.sympy
+def test_lambda_p0_is_todays_lambda_symbolically():
+    import sympy as sp
+
+    from derivations import sonine_enskog as SE
+    from derivations import viscosity as V
+
+    assert sp.simplify(SE.lambda_pair(1)[0] - V.lambda_pair()[0]) == 0
+
+
+def test_lambda_higher_rows_vanish_for_elastic_equal_temperatures():
+    """Elastic, T_i = T_j (b_j/b_i = m_j/m_i): Lambda~^p = 0 for p >= 1 (Enskog: the dense kinetic problem is
+    the dilute one times 1 + (8 pi/15) sum_j n_j sigma^3 chi mu_ji, Chapman-Cowling 16.4); the row scale is lambda_0."""
+    for mi, mj in [(1.0, 1.0), (1.0, 4.0), (3.0, 0.2)]:
+        lam = np.array(FE.lambda_sonine(mi / 2, mj / 2, mj / (mi + mj), 1.0))
+        assert np.all(np.abs(lam[1:]) < 1e-13 * abs(lam[0]))  # measured 0 to 3e-16
+    lam = np.array(FE.lambda_sonine(0.5, 0.5, 0.5, 0.7))
+    assert np.all(np.abs(lam[1:]) > 1e-3 * abs(lam[0]))  # inelastic: the higher rows do enter
+
+
+def test_collisional_transfer_sees_only_the_leading_coefficient():
+    """The f^(1) part of (22): int Theta(s.g)(s.g)^2 s_x s_y V_x V_y S_q(bV^2) f_i,M f_j,M vanishes for q >= 1
+    (the derivation's claim, derivations/sonine_enskog.py), by cubature of the defining integral."""
+    grid = _cub_grid((8, 8, 6, 8))  # exact to degree 15 in y and |g| (q = 5: degree 14; one node fewer is not)
+    for bi, bj in [(0.9, 1.2), (1.3, 0.4)]:
+        V1, V2, s, w = _physical(grid, bi, bj)
+        ww = _dot(s, V1 - V2) ** 2
+        for V, b in ((V1, bi), (V2, bj)):
+            k = [np.dot(w, ww * (3 * _dot(s, V) ** 2 - _dot(V, V)) / 30 * _laguerre(q, b * _dot(V, V))) for q in range(N)]
+            assert abs(k[0]) > 0.01
+            assert max(abs(v) for v in k[1:]) < 1e-12 * abs(k[0])  # rounding of an exact rule: measured 4e-14
+
+
+@pytest.mark.parametrize("bi, bj, mji, a", [(0.7, 1.9, 0.3, 0.8), (1.0, 1e-3, 0.9, 0.5), (1.0, 1e3, 1e-3, 0.2),
+                                            (0.2, 0.25, 0.5, 0.999999), (1 / 2.6, 3.7 / 2.6, 3.7 / 4.7, 0.9)])
+def test_enskog_float_against_50_digits(bi, bj, mji, a):
+    mpmath.mp.dps = 50
+    args = (mpmath.mpf(bi), mpmath.mpf(bj), mpmath.mpf(mji), mpmath.mpf(a))
+    f, g = FE.lambda_sonine(bi, bj, mji, a), QE.lambda_sonine(*args)
+    sc = max(abs(float(v)) for v in g)
+    # measured worst 4e-14 of the largest element (theta = 1e3); 1e-11 leaves room for other platforms
+    assert max(abs(x - float(y)) for x, y in zip(f, g)) < 1e-11 * sc
+    f, g = FE.moments_sonine(bi, bj, mji, a), QE.moments_sonine(*args)
+    K, width = FE.KMAX, 2 * FE.KMAX - 1
+    for k in range(K):  # per moment k (the rows of one equation): relative to the row's largest entry
+        row = [float(v) for v in g[k * width:(k + 1) * width]]
+        sc = max(abs(v) for v in row)
+        assert max(abs(x - y) for x, y in zip(f[k * width:(k + 1) * width], row)) < 1e-9 * sc  # measured 4e-12
+
+
+@pytest.mark.parametrize("thermostat", ["driven", "free"])
+@pytest.mark.parametrize("cumulants", [True, False])
+def test_dense_order_one_is_todays_result(thermostat, cumulants):
+    mix = gv.Mixture(mass_ratio=[1.0, 4.0, 0.1, 10.0, 1.0], size_ratio=[1.0, 1.5, 0.7, 2.0, 1.0],
+                     x1=[0.5, 0.3, 0.9, 0.2, 0.5], phi=[0.2, 0.2, 0.35, 0.1, 0.45], alpha=[1.0, 0.8, 0.6, 0.5, 0.9])
+    ref = gv.shear_viscosity(mix, thermostat, cumulants)
+    K = 2 if cumulants else 0
+    out = GS._solve(mix, 1, thermostat, K, GS._state_for(mix, K, None))
+    # the same derived terms in other renderings and LAPACK: measured 7e-16; asserted 1e-13 as in the issue
+    np.testing.assert_allclose(out["eta_k"], ref.eta_kinetic, rtol=1e-13)
+    np.testing.assert_allclose(out["etai"], ref.eta_kinetic_species, rtol=1e-13)
+    np.testing.assert_allclose(out["eta_k"] + out["eta_c"], ref.eta, rtol=1e-13)
+    np.testing.assert_allclose(out["pressure"], ref.pressure, rtol=1e-13)
+    same = GS.shear_viscosity_sonine(mix, 1, thermostat, cumulants)  # the public order 1 delegates: same bits
+    assert np.array_equal(same.eta, ref.eta)
+
+
+@pytest.mark.parametrize("n", [2, 4, 6])
+def test_dense_exchange_and_identical_species(n):
+    mix = gv.Mixture(mass_ratio=[4.0, 0.3], size_ratio=[1.3, 0.8], x1=[0.4, 0.7], phi=0.25,
+                     alpha_ij=[[[0.8, 0.7], [0.7, 0.9]], [[0.95, 0.6], [0.6, 0.75]]])
+    r, q = GS.shear_viscosity_sonine(mix, n), GS.shear_viscosity_sonine(_swap(mix), n)
+    for name in ("eta", "eta_kinetic", "eta_collisional", "pressure"):  # an exact symmetry: rounding only
+        np.testing.assert_allclose(getattr(q, name), getattr(r, name), rtol=1e-12)
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.3, alpha=0.7)
+    two = gv.Mixture(mass_ratio=1.0, size_ratio=1.0, x1=0.3, phi=0.3, alpha=0.7)
+    a, b = GS.shear_viscosity_sonine(one, n), GS.shear_viscosity_sonine(two, n)
+    for name in ("eta", "eta_kinetic", "eta_collisional", "pressure"):
+        assert getattr(b, name) == pytest.approx(getattr(a, name), rel=1e-12)
+
+
+def test_dense_is_continuous_at_phi_zero():
+    mix = gv.Mixture(mass_ratio=4.0, size_ratio=1.3, x1=0.4, phi=[0.0, 1e-9], alpha=0.8)
+    for n in (2, 5):
+        r = GS.shear_viscosity_sonine(mix, n)
+        # O(phi) = 1e-9 terms with O(1) coefficients
+        assert r.eta[1] == pytest.approx(r.eta[0], rel=1e-8)
+        assert r.eta_collisional[0] == 0 and 0 < r.eta_collisional[1] < 1e-8
+
+
+def _table(title, cols, seq):
+    print(f"\n{title}")
+    for n, row in enumerate(seq, 1):
+        print(f"  N = {n}: " + "  ".join(f"{v:.9f}" for v in row))
+    print("  columns: " + ", ".join(cols))
+
+
+def test_elastic_dense_one_species_follows_the_dilute_sequence():
+    """Elastic one species: Lambda~^p>=1 = 0, so eta^k_N/eta^k_1 is the dilute (Pekeris-Alterman) sequence at any
+    phi, and eta_N = eta^k_N (1 + 8 phi chi/5) + the N-independent bulk term of (57) (Chapman-Cowling 16.41)."""
+    phis = [0.1, 0.2, 0.4]
+    mix = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=phis, alpha=1.0)
+    dil = _elastic_sequence(N)
+    chi = mix.chi[..., 0, 0]
+    # (57): (4/5) sqrt(mT/pi) phi n chi sigma (1 + alpha) in the units nu/(nT), nu = sqrt(pi) n sigma^2 v0,
+    # v0 = 2 sqrt(T/m), n sigma^3 = 6 phi/pi: 96 phi^2 chi/(5 pi)
+    bulk = 96 * np.array(phis) ** 2 * chi / (5 * np.pi)
+    seq = []
+    r1 = GS.shear_viscosity_sonine(mix, 1)
+    for n in range(1, N + 1):
+        r = GS.shear_viscosity_sonine(mix, n) if n > 1 else r1
+        np.testing.assert_allclose(r.eta_kinetic / r1.eta_kinetic, float(dil[n - 1]), rtol=1e-13)  # measured 4e-16
+        np.testing.assert_allclose(r.eta, r.eta_kinetic * (1 + 1.6 * np.array(phis) * chi) + bulk, rtol=1e-13)
+        seq.append(r.eta / r1.eta)
+    _table("elastic one species, dense: eta_N/eta_1", [f"phi = {p}" for p in phis], seq)
+
+
+def test_elastic_dense_binary_converges_monotonically():
+    """Elastic mixtures: eta - bulk = T sum_i eta^k_i (1/T - Lambda~_i) is the variational functional, so eta_N rises."""
+    mix = gv.Mixture(mass_ratio=[4.0, 10.0], size_ratio=[1.0, 2.0], x1=[0.5, 0.2], phi=0.2, alpha=1.0)
+    seq = np.array([GS.shear_viscosity_sonine(mix, n).eta for n in range(1, N + 1)])
+    _table("elastic binary, phi = 0.2: eta*_N", ["(m1/m2, s1/s2, x1) = (4, 1, 0.5)", "(10, 2, 0.2)"], seq)
+    d = np.diff(seq, axis=0)
+    assert np.all(d > 0) and np.all(d[1:] < 0.5 * d[:-1])
+    assert np.all(d[-1] / seq[-1] < 2e-5)  # measured 2.5e-6 and 8.6e-6
+
+
+@pytest.mark.parametrize("thermostat", ["driven", "free"])
+def test_inelastic_dense_sequences(thermostat):
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.2, alpha=[0.9, 0.7])
+    two = gv.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=[0.9, 0.7])
+    for mix, name in ((one, "one species"), (two, "m1/m2 = 4, x1 = 1/2")):
+        seq = np.array([GS.shear_viscosity_sonine(mix, n, thermostat).eta for n in range(1, N + 1)])
+        _table(f"{name}, phi = 0.2, {thermostat}: eta*_N", ["alpha = 0.9", "alpha = 0.7"], seq)
+        assert np.all(np.abs(np.diff(seq, axis=0))[-1] < 1e-3 * seq[-1])  # measured <= 4e-5 (see the tables)
+        assert np.all(np.abs(seq[-1] / seq[0] - 1) < 0.02)  # beyond-first-Sonine corrections of a few 1e-3
+    r = GS.shear_viscosity_sonine(two, "auto", thermostat, rtol=1e-4)
+    assert np.all(r.ok) and np.all(r.eta_collisional > 0)
