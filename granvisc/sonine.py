@@ -258,6 +258,41 @@ def _kstate_eval(m, x, w, alpha, logt, K):
     return gamma, a, zeta
 
 
+def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50):
+    """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <= 0.5).
+
+    Returns (logt, converged); converged: the last step below 1e-13 and the residual below 1e-9 of the
+    frequency scale sqrt(sum w / min m).  One species: nothing to solve.
+    """
+    P, s = m.shape
+    logt = np.array(logt, dtype=float, copy=True)
+    if s == 1:
+        return logt, np.ones(P, dtype=bool)
+    nu = np.sqrt(np.sum(w, axis=(1, 2)) / np.min(m, axis=1))
+    converged = np.zeros(P, dtype=bool)
+    h = 1e-7
+    for _ in range(maxiter):
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
+        F = z[:, :-1] - z[:, -1:]
+        J = np.empty((P, s - 1, s - 1))
+        for k in range(s - 1):
+            lt = logt.copy()
+            lt[:, k] += h
+            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K)
+            J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
+        fine = np.all(np.isfinite(J), axis=(1, 2)) & (np.abs(np.linalg.det(np.where(np.isfinite(J), J, 1.0))) > 0)
+        step = np.zeros((P, s - 1))
+        if np.any(fine):
+            step[fine] = np.linalg.solve(J[fine], -F[fine][..., None])[..., 0]
+        step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
+        logt[:, :-1] += np.where(converged[:, None], 0.0, step)
+        converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
+        if np.all(converged | ~ok):
+            break
+    _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
+    return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu)
+
+
 def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
                              maxiter: int = 50) -> SonineState:
     """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K} (stage 4 of the Sonine-order issue).
@@ -285,27 +320,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
     logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
     logt = logt - logt[:, -1:]
-    nu = np.sqrt(np.sum(w, axis=(1, 2)) / np.min(m, axis=1))  # a frequency scale for the residual
-    converged = np.ones(P, dtype=bool) if s == 1 else np.zeros(P, dtype=bool)
-    if s > 1:
-        h = 1e-7
-        for _ in range(maxiter):
-            _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
-            F = z[:, :-1] - z[:, -1:]
-            J = np.empty((P, s - 1, s - 1))
-            for k in range(s - 1):
-                lt = logt.copy()
-                lt[:, k] += h
-                _, _, zh = _kstate_eval(m, x, w, alpha, lt, K)
-                J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
-            step = np.linalg.solve(J, -F[..., None])[..., 0]
-            step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
-            logt[:, :-1] += np.where(converged[:, None], 0.0, step)
-            converged |= np.max(np.abs(step), axis=1) < 1e-13
-            if np.all(converged | ~ok):
-                break
-        _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
-        converged &= np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu
+    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter)
     gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K)
     zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference)
     good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))

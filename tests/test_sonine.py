@@ -562,3 +562,118 @@ def test_inelastic_dense_sequences(thermostat):
         assert np.all(np.abs(seq[-1] / seq[0] - 1) < 0.02)  # beyond-first-Sonine corrections of a few 1e-3
     r = GS.shear_viscosity_sonine(two, "auto", thermostat, rtol=1e-4)
     assert np.all(r.ok) and np.all(r.eta_collisional > 0)
+
+
+# ================================================================== stage 4: homogeneous state with a_2..a_K
+def _wmat(mix):
+    m, x, d, chi, alpha, phi = GS._flat(mix)
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    return m, x, x[:, None, :] * sig**2 * chi, alpha, d
+
+
+def test_order_two_moment_equations_are_todays_state():
+    """K = 2 through the new moment equations (own root from a perturbed start) = the library's (35) state."""
+    mix = gv.Mixture(mass_ratio=[4.0, 0.1, 10.0, 1.0], size_ratio=[1.0, 0.7, 2.0, 1.3], x1=[0.5, 0.9, 0.2, 0.4],
+                     phi=[0.0, 0.35, 0.1, 0.2], alpha_ij=[[[0.9, 0.8], [0.8, 0.7]]] * 4)
+    ref = gv.homogeneous_state(mix)
+    m, x, w, alpha, d = _wmat(mix)
+    lt = np.log(ref.gamma) - np.log(ref.gamma[:, -1:]) + np.array([0.05, 0.0])
+    lt, conv = GS._kstate_root(m, x, w, alpha, lt, 2, np.ones(len(lt), bool))
+    g, a, z = GS._kstate_eval(m, x, w, alpha, lt, 2)
+    assert np.all(conv)
+    np.testing.assert_allclose(g, ref.gamma, rtol=1e-11)  # two root searches to ~1e-13; measured 2e-14
+    np.testing.assert_allclose(2 * a[:, :, 0], ref.c, rtol=1e-10, atol=1e-14)  # measured 3e-13
+    np.testing.assert_allclose(np.sum(x * g * z, 1) / GS._nu_ref(m, d, mix.reference), ref.zeta, rtol=1e-11)
+
+
+def test_one_species_order_two_is_van_noije_ernst():
+    """a_2 = 16 (1 - alpha)(1 - 2 alpha^2)/(81 - 17 alpha + 30 alpha^2 (1 - alpha)) (van Noije and Ernst,
+    Granular Matter 1, 57 (1998); = c/2 of (56))."""
+    al = np.array([0.95, 0.8, 0.6, 0.3])
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=al)
+    m, x, w, alpha, d = _wmat(one)
+    _, a, _ = GS._kstate_eval(m, x, w, alpha, np.zeros((4, 1)), 2)
+    want = 16 * (1 - al) * (1 - 2 * al**2) / (81 - 17 * al + 30 * al**2 * (1 - al))
+    np.testing.assert_allclose(a[:, 0, 0], want, rtol=1e-12)  # exact rational functions; measured 4e-15
+
+
+def _one_species_moments_by_cubature(alpha, K, grid):
+    """W_k = int (V^2)^k J[f, f] per n^2 sigma^2 chi at b = 1, k = 1..K, linear in a_2..a_K: (K, 1 + (K-1)) array.
+
+    Direct integration of the defining moments of (35) with f = f_M [1 + sum_m a_m S^(m)_{1/2}(V^2)] (both
+    collision partners carry the same a_m: coefficient = S_m(x_1) + S_m(x_2)); the collision rule (3).
+    """
+    V1, V2, s, w = _physical(grid, 1.0, 1.0)
+    sg = _dot(s, V1 - V2)
+    V1p = V1 - (0.5 * (1 + alpha) * sg)[:, None] * s
+    x1, x2, x1p = _dot(V1, V1), _dot(V2, V2), _dot(V1p, V1p)
+    out = np.zeros((K, K))
+    for k in range(1, K + 1):
+        d = sg * (x1p**k - x1**k)
+        out[k - 1, 0] = np.dot(w, d)
+        for mm in range(2, K + 1):
+            out[k - 1, mm - 1] = np.dot(w, d * (_scalar_sonine(mm, x1) + _scalar_sonine(mm, x2)))
+    return out
+
+
+@pytest.mark.parametrize("K", [3, pytest.param(4, marks=pytest.mark.slow)])  # K = 4: ~8 s (2.2 M nodes)
+def test_one_species_sonine_coefficients_against_a_direct_moment_integration(K):
+    """a_2..a_K of one species (free cooling = driven: the state is the same) from the moment equations
+    -k zeta <x^k> = W_k, linearized as documented (granvisc.sonine._kstate_eval), with every ingredient
+    recomputed here: W_k by cubature of the defining integrals, <x^k S_m>_M = sum_r s_mr Gamma(k+r+3/2)/Gamma(3/2).
+    """
+    # exact rules: y, |g| to degree 13 (K = 3) / 17 (K = 4), u to 2K + 1, azimuth to 2K
+    grid = _cub_grid((7, 7, 5, 8) if K == 3 else (9, 9, 6, 10))
+    al = [0.9, 0.7, 0.5]
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=al)
+    st = GS.homogeneous_state_sonine(one, K)
+
+    def mom(k, mm):  # <x^k S_m(x)>_M
+        return sum((-1) ** r * math.gamma(mm + 1.5) / (math.factorial(r) * math.factorial(mm - r) * math.gamma(r + 1.5))
+                   * math.gamma(k + r + 1.5) / math.gamma(1.5) for r in range(mm + 1))
+
+    rows = []
+    for p, a_ in enumerate(al):
+        W = _one_species_moments_by_cubature(a_, K, grid)
+        z0, zl = -2 / 3 * W[0, 0], -2 / 3 * W[0, 1:]
+        A = np.zeros((K - 1, K - 1))
+        r = np.zeros(K - 1)
+        for kk, k in enumerate(range(2, K + 1)):
+            A[kk] = W[k - 1, 1:] + k * mom(k, 0) * zl + k * z0 * np.array([mom(k, mm) for mm in range(2, K + 1)])
+            r[kk] = -(W[k - 1, 0] + k * z0 * mom(k, 0))
+        want = np.linalg.solve(A, r)
+        # exact rules; the linear solve of nearly cancelling moment equations: measured 2e-12 relative
+        np.testing.assert_allclose(st.a[p, 0], want, rtol=1e-9, atol=1e-13)
+        rows.append(want)
+    print(f"\none species, K = {K}: a_2..a_{K} (alpha = {al})")
+    for a_, row in zip(al, rows):
+        print(f"  alpha = {a_}: " + "  ".join(f"{v:+.6f}" for v in row))
+
+
+def test_sonine_coefficients_table_and_binary_state():
+    al = np.array([0.9, 0.8, 0.7, 0.6, 0.5])
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=al)
+    print("\none species: a_2 (K = 2), a_2, a_3 (K = 3), a_2, a_3 (K = 5); van Noije-Ernst a_2")
+    vne = 16 * (1 - al) * (1 - 2 * al**2) / (81 - 17 * al + 30 * al**2 * (1 - al))
+    s2, s3, s5 = (GS.homogeneous_state_sonine(one, K) for K in (2, 3, 5))
+    for i, a_ in enumerate(al):
+        print(f"  alpha = {a_}: {s2.a[i, 0, 0]:+.6f}  {s3.a[i, 0, 0]:+.6f} {s3.a[i, 0, 1]:+.6f}  "
+              f"{s5.a[i, 0, 0]:+.6f} {s5.a[i, 0, 1]:+.6f}   vNE {vne[i]:+.6f}")
+    # a_3 is a correction to the a_2-only state: |a_3| < |a_2| for alpha >= 0.6 here (measured 0.1-0.25 of it ...)
+    assert np.all(np.abs(s3.a[:, 0, 0] - vne) < 0.2 * np.abs(vne) + 2e-3)  # ... and a_2 moves by less than that
+    # binary: exchange symmetry and the K-state feeding the viscosity
+    mix = gv.Mixture(mass_ratio=[4.0, 0.3], size_ratio=[1.3, 0.8], x1=[0.4, 0.7], phi=[0.0, 0.2], alpha=0.8)
+    st, sw = GS.homogeneous_state_sonine(mix, 3), GS.homogeneous_state_sonine(_swap(mix), 3)
+    assert np.all(st.status == 0)
+    np.testing.assert_allclose(sw.gamma[..., ::-1], st.gamma, rtol=1e-12)  # rounding of an exact symmetry
+    np.testing.assert_allclose(sw.a[..., ::-1, :], st.a, rtol=1e-10, atol=1e-15)
+    r = GS.shear_viscosity_sonine(mix, 3, cumulants=3, state=st)
+    q = GS.shear_viscosity_sonine(mix, 3, cumulants=3)
+    assert np.array_equal(r.eta, q.eta) and np.all(r.ok)
+    np.testing.assert_allclose(r.c, 2 * st.a[..., 0], rtol=0)
+    base = GS.shear_viscosity_sonine(mix, 3, cumulants=True)
+    assert np.all(np.abs(r.eta / base.eta - 1) < 1e-2)  # a_3 moves gamma and zeta a little (measured < 1e-3)
+    with pytest.raises(ValueError):
+        GS.shear_viscosity_sonine(mix, 2, cumulants=4, state=st)
+    with pytest.raises(ValueError):
+        GS.shear_viscosity_sonine(mix, 2, cumulants=3, state=gv.homogeneous_state(mix))
