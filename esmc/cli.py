@@ -39,9 +39,6 @@ import signal
 import sys
 import warnings
 
-from .defaults import CHECKPOINT_EVERY, MIXTURE, MIXTURE_LABEL, RUN
-
-
 def _g(v):
     """A default as the help texts print it (numbers %g, sequences comma-separated)."""
     if isinstance(v, (list, tuple)):
@@ -72,6 +69,10 @@ def _names(text):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    # imported here, not at the top: esmc.defaults imports granvisc (numpy), which must load after
+    # main() has installed its Ctrl-C/SIGTERM handling (an early interrupt is then one line)
+    from .defaults import CHECKPOINT_EVERY, MIXTURE, MIXTURE_LABEL, RUN
+
     p = argparse.ArgumentParser(prog="esmc", description="Enskog simulation Monte Carlo of uniform shear flow (granular mixtures)")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="simulate one mixture and estimate eta*", description=__doc__,
@@ -136,6 +137,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _sweep_parser(sub):
+    from .defaults import RUN
     from granvisc.sweep import SHORTHAND
 
     w = sub.add_parser(
@@ -279,6 +281,8 @@ def sweep(args) -> int:
 
 def _mixture(args):
     import granvisc
+
+    from .defaults import MIXTURE
 
     explicit = any(v is not None for v in (args.masses, args.diameters, args.fractions))
     if explicit:

@@ -46,7 +46,8 @@ from esmc import cli
 pytestmark = [pytest.mark.esmc, pytest.mark.numba]
 
 MIX = granvisc.Mixture(masses=[1.0, 0.25], phi=0.2, alpha=0.8)
-KW = dict(particles=200, replicas=2, duration=8.0, burn_in=1.0, theory=False)
+# shear=0.1: the one-rate run these checkpoints were crafted for (the default is two rates)
+KW = dict(particles=200, replicas=2, duration=8.0, burn_in=1.0, shear=0.1, theory=False)
 ENV = {**os.environ, "PYTHONWARNINGS": "ignore"}
 
 

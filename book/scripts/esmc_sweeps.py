@@ -15,9 +15,13 @@ several figures simulated once).  Each file is written atomically, with the sett
 versions, git revision, seeds and wall time in its ``#`` header (format:
 ``book/data/README.md``).
 
-Settings.  The defaults (20 000 particles, 8 replicas, 60 collision times after a
-burn-in of 5, nu*dt = 3e-3, a*(0) = 0.1 below phi = 0.3 and 0.05 from there on, as
-in the validation tests) give standard errors of eta* of 0.2-0.9 % per point.
+Settings.  The defaults (20 000 particles, 8 replicas, 65 collision times after a
+burn-in of 5, nu*dt = 3e-3) with esmc's default estimator (``extrapolate``, as
+:mod:`esmc.defaults`): half of the replicas of a point start at a*(0) = 0.1 and half at
+0.2 below phi = 0.3 (0.05 and 0.1 from there on, where eta* is large and a* eta*, the
+departure from Navier-Stokes, must stay small); eta* is the a* -> 0 intercept of
+eta0 + k a*^2 through the two plateaus, its error the propagated standard error
+(Student-t 95 % intervals in eta_ci95_lo/hi, the bias it removed in eta_bias_removed).
 """
 
 from __future__ import annotations
@@ -31,16 +35,18 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import bookdata  # noqa: E402
 
-#: Initial reduced shear rate a*(0) of a point: 0.1, or 0.05 for dense gases, where
-#: eta* is large and a* eta* (the departure from Navier-Stokes) must stay small.
-SHEAR_DILUTE, SHEAR_DENSE, PHI_DENSE = 0.1, 0.05, 0.3
+#: Initial reduced shear rates a*(0) of a point (half of the replicas each; extrapolated to a* -> 0):
+#: 0.1 and 0.2, or 0.05 and 0.1 for dense gases, where eta* is large and a* eta* (the departure from
+#: Navier-Stokes) must stay small.
+SHEAR_DILUTE, SHEAR_DENSE, PHI_DENSE = (0.1, 0.2), (0.05, 0.1), 0.3
 #: Figures whose quantity is eta*(alpha)/eta*(1): the elastic points are simulated too.
 RATIO_FIGURES = ("fig2",)
 #: Columns of every file (book/data/README.md).
 COLUMNS = ("phi", "mass_ratio", "size_ratio", "x1", "alpha", "eta", "eta_err", "eta_kinetic", "eta_kinetic_err",
            "eta_collisional", "eta_collisional_err", "replicas")
 EXTRA = ("shear", "a_star", "gamma_1", "gamma_1_err", "gamma_2", "gamma_2_err", "c_1", "c_1_err", "c_2", "c_2_err",
-         "zeta", "zeta_err", "pressure", "pressure_err", "eta_theory", "eta_kinetic_theory", "wall_seconds", "seed")
+         "zeta", "zeta_err", "pressure", "pressure_err", "eta_theory", "eta_kinetic_theory", "wall_seconds", "seed",
+         "eta_ci95_lo", "eta_ci95_hi", "eta_bias_removed", "estimator")
 
 
 def figure_points(name: str) -> list[dict]:
@@ -63,7 +69,7 @@ def figure_points(name: str) -> list[dict]:
             else:
                 p[spec["x"]] = float(x)
             p = {k: float(v) for k, v in p.items()}
-            p["shear"] = SHEAR_DENSE if p["phi"] >= PHI_DENSE else SHEAR_DILUTE
+            p["shear"] = list(SHEAR_DENSE if p["phi"] >= PHI_DENSE else SHEAR_DILUTE)
             out.append(p)
     return out
 
@@ -146,8 +152,10 @@ def main(argv=None) -> int:
             f"duration: {args.duration:g} (nu t, run length)",
             f"burn_in: {args.burn_in:g} (nu t)",
             f"h: {args.h:g} (nu dt)",
-            f"shear: a*(0) = {SHEAR_DILUTE:g} for phi < {PHI_DENSE:g}, {SHEAR_DENSE:g} from there on",
-            f"estimator: plateau; *_err are standard errors of the mean over the replicas",
+            f"shear: a*(0) = {', '.join(map(str, SHEAR_DILUTE))} for phi < {PHI_DENSE:g}, "
+            f"{', '.join(map(str, SHEAR_DENSE))} from there on (half of the replicas each)",
+            "estimator: extrapolate (eta0 + k a*^2 through the two plateaus, a* -> 0); *_err are standard errors "
+            "over the replicas propagated through the fit; eta_ci95_lo/hi Student-t 95 % intervals",
             f"seed: {args.seed} (sweep seed; each point's seed is in the seed column)",
             f"eta_rel_err: max {max(errs):.4f}, median {sorted(errs)[len(errs) // 2]:.4f}",
             f"command: python book/scripts/esmc_sweeps.py --particles {args.particles} --replicas {args.replicas} "
