@@ -165,3 +165,53 @@ def test_monodisperse_independent_of_units():
     assert same(c_free_b, Mo.cumulant())
     z = Mo.chi * Mo._same_species(H.cooling_rate_pair()) / (sp.sqrt(sp.pi) * sp.sqrt(2 / b))  # v0 = sqrt(4T/m) = sqrt(2/b)
     assert same(z, Mo.reduced_cooling_rate())
+
+
+# ------------------------------------------- (C6)-(C8) against an independent route
+# (C7)-(C8) are reconstructions of the most garbled lines of the OCR, made to agree with the
+# derivation, so derived == printed is partly circular there.  Here the printed forms are
+# evaluated numerically and compared with the deterministic cubature of the defining integrals
+# (47)-(49) (tests/_cubature.py, written from the definitions, not from derivations/), with
+# unequal masses, temperatures, sizes, cumulants and alpha_11 != alpha_12 != alpha_22.
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_printed_C6_to_C8_equal_the_cubature(seed):
+    import numpy as np
+
+    import _cubature as Cu
+    from derivations.pairs import C_, SIG
+    from derivations.symbols import v0
+
+    rng = np.random.default_rng(seed)
+    val = {M[1]: rng.uniform(0.3, 3), M[2]: rng.uniform(0.3, 3), T[1]: rng.uniform(0.5, 2), T[2]: rng.uniform(0.5, 2),
+           C_[1]: rng.uniform(-0.1, 0.1), C_[2]: rng.uniform(-0.1, 0.1), SIG[1]: rng.uniform(0.5, 2),
+           SIG[2]: rng.uniform(0.5, 2), N[1]: rng.uniform(0.1, 1), N[2]: rng.uniform(0.1, 1), v0: 1.3}
+    a = rng.uniform(0.3, 0.95, 3)
+    val.update({ALPHA[(1, 1)]: a[0], ALPHA[(1, 2)]: a[1], ALPHA[(2, 2)]: a[2]})
+    val.update({CHI[(1, 1)]: rng.uniform(1, 3), CHI[(1, 2)]: rng.uniform(1, 3), CHI[(2, 2)]: rng.uniform(1, 3)})
+    f = {k: float(v) for k, v in val.items()}
+
+    def num(expr):
+        return float(sp.sympify(expr).xreplace(val))
+
+    def pair(i, j):
+        b = {k: f[M[k]] / (2 * f[T[k]]) for k in (1, 2)}
+        return Cu.pair_functions(b[i], b[j], f[M[j]] / (f[M[i]] + f[M[j]]), f[ALPHA[(i, j)]])
+
+    def freq(i, j, power=2):
+        return f[N[j]] * ((f[SIG[i]] + f[SIG[j]]) / 2) ** power * f[CHI[(i, j)]]
+
+    c = {1: f[C_[1]], 2: f[C_[2]]}
+    for i, j in ((1, 2), (2, 1)):
+        P = pair(i, j)
+        t0, _, tj = P["tau_first_slot_pair"]
+        assert num(Pr.C7_tau_cross(i, j)) == pytest.approx(freq(i, j) * (t0 + tj * c[j]), rel=1e-10)
+        t0, ti, _ = P["tau_second_slot_pair"]
+        assert num(Pr.C8_tau(i, j)) == pytest.approx(freq(i, j) * (t0 + ti * c[i]), rel=1e-10)
+    for i, j in PAIRS:
+        lam = pair(i, j)["lambda_pair"][0]
+        assert num(Pr.C6_lambda(i, j)) == pytest.approx(freq(i, j, 3) * lam / f[T[i]], rel=1e-10)
+    for i in (1, 2):
+        P = pair(i, i)
+        t1, t2 = P["tau_first_slot_pair"], P["tau_second_slot_pair"]
+        want = freq(i, i) * (t1[0] + t2[0] + (t1[2] + t2[1]) * c[i])
+        assert num(Pr.C7_tau_self(i)) == pytest.approx(want, rel=1e-10)
