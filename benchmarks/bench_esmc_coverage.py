@@ -25,6 +25,8 @@ Usage::
     nice -n 10 python benchmarks/bench_esmc_coverage.py reference --point fig5 --json book/data/benchmarks/esmc_reference_fig5_a09.json
     nice -n 10 python benchmarks/bench_esmc_coverage.py reference --point strong --json book/data/benchmarks/esmc_reference_strong.json
     nice -n 10 python benchmarks/bench_esmc_coverage.py coverage --runs 40 --json book/data/benchmarks/esmc_coverage.json
+    nice -n 10 python benchmarks/bench_esmc_coverage.py coverage --points dilute --particles 20000 --runs 40 \
+        --json book/data/benchmarks/esmc_coverage_dilute_20000.json   # 4x the particles: bias resolved to ~0.25 %
 
 The reference is computed with the new estimator but much longer runs, and three initial shear
 rates (0.05, 0.1, 0.2) instead of the default two, so that its own O(a*^4) remainder differs
@@ -121,8 +123,9 @@ def _reference_value(point):
     return ref["eta"], ref["eta_stderr"], f"long run ({REFERENCE_FILES[point]})"
 
 
-def _runs(point, which, n):
+def _runs(point, which, n, particles=None):
     mix = granvisc.Mixture(**POINTS[point])
+    size = {} if particles is None else dict(particles=particles)
     rows = []
     for i in range(n):
         seed = 1000 + i
@@ -130,10 +133,10 @@ def _runs(point, which, n):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # e.g. the short-window warning of the old defaults
             if which == "before":
-                r = esmc.simulate(mix, seed=seed, theory=False, **BEFORE)
+                r = esmc.simulate(mix, seed=seed, theory=False, **{**BEFORE, **size})
                 lo, hi = r.eta - 2 * r.eta_stderr, r.eta + 2 * r.eta_stderr
             else:
-                r = esmc.simulate(mix, seed=seed, theory=False)
+                r = esmc.simulate(mix, seed=seed, theory=False, **size)
                 lo, hi = r.eta_ci95
         rows.append(dict(seed=seed, eta=r.eta, stderr=r.eta_stderr, lo=lo, hi=hi,
                          bias_removed=r.eta_bias, wall=time.perf_counter() - t0))
@@ -153,15 +156,16 @@ def _summary(rows, ref, ref_se):
                 bias_removed_mean=float(np.mean([x["bias_removed"] or 0.0 for x in rows])))
 
 
-def coverage(n, out, points):
-    doc = dict(defaults=dict(esmc.DEFAULTS, shear=list(esmc.DEFAULTS["shear"])), before=BEFORE, points={}, **_meta())
+def coverage(n, out, points, particles=None):
+    doc = dict(defaults=dict(esmc.DEFAULTS, shear=list(esmc.DEFAULTS["shear"])), before=BEFORE, points={},
+               particles_override=particles, **_meta())
     print(f"{'point':<7} {'set':<7} {'reference':>9} {'mean eta':>9} {'bias %':>7} {'z':>6} {'coverage':>8} "
           f"{'stderr %':>8} {'spread %':>8} {'wall s':>6}")
     for point in points:
         ref, ref_se, how = _reference_value(point)
         entry = dict(reference=ref, reference_stderr=ref_se, reference_source=how, mixture=POINTS[point])
         for which in ("before", "after"):
-            rows = _runs(point, which, n)
+            rows = _runs(point, which, n, particles)
             s = _summary(rows, ref, ref_se)
             entry[which] = dict(s, rows=rows)
             print(f"{point:<7} {which:<7} {ref:>9.5f} {s['mean_eta']:>9.5f} {100 * s['bias_rel']:>+7.2f} "
@@ -180,11 +184,13 @@ def main():
     ap.add_argument("--points", default="dilute,fig5,strong")
     ap.add_argument("--runs", type=int, default=40)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--particles", type=int, default=None,
+                    help="coverage: particles per replica of both sets instead of their defaults (a sharper test)")
     args = ap.parse_args()
     if args.part == "reference":
         reference(args.point, args.json)
     else:
-        coverage(args.runs, args.json, [p for p in args.points.split(",") if p])
+        coverage(args.runs, args.json, [p for p in args.points.split(",") if p], args.particles)
 
 
 if __name__ == "__main__":

@@ -11,16 +11,20 @@ Prints figures (not a timed test).  Three parts:
     The other systematic errors at the default a*(0): time step nu*dt and
     particles per replica.
 ``curve``
-    Short runs over particles x replicas x run length with the default
-    estimator, each with several seeds: wall time, eta*, its standard error,
-    the empirical RMS error against eta0 (bias + noise), and the error
-    predicted from stderr and the fitted bias.
+    Runs over particles x replicas x run length with the default estimator
+    (esmc.defaults: two shear rates, extrapolated), each with several seeds:
+    wall time, the reported standard error, and the total error against the
+    exact value (``--system dilute``) or a long-run reference
+    (``--reference``, e.g. book/data/benchmarks/esmc_reference_fig5_a09.json
+    from bench_esmc_coverage.py): mean error (bias), RMS error (bias + noise),
+    the 95 % total error 1.96 x RMS, and the coverage of ``eta_ci95``.
 
 Usage::
 
     python benchmarks/bench_esmc_estimator.py reference [--system fig5|dilute] [--scale 1] [--json ref.json]
     python benchmarks/bench_esmc_estimator.py systematics
-    python benchmarks/bench_esmc_estimator.py curve --reference ref.json [--json curve.json]
+    python benchmarks/bench_esmc_estimator.py curve [--system fig5] --reference ref.json [--json curve.json]
+    python benchmarks/bench_esmc_estimator.py curve --system dilute [--json curve.json]   # against the exact value
 
 ``--scale`` multiplies every run length (0.25 for a quick look).
 """
@@ -29,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 
 import numpy as np
@@ -36,9 +41,12 @@ import numpy as np
 import granvisc
 import esmc
 from esmc.estimate import fit_a2
+from granvisc.defaults import FIG5_MIXTURE
 
+#: Exact dilute elastic eta* (Chapman & Cowling: 5/8 x 1.016034).
+ETA_DILUTE = 5.0 / 8.0 * 1.016034
 SYSTEMS = {
-    "fig5": dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.8),
+    "fig5": dict(FIG5_MIXTURE),
     "dilute": dict(masses=[1.0], phi=0.0, alpha=1.0),  # exact eta* = 1.016 x 5/8
 }
 SYSTEM = "fig5"
@@ -93,38 +101,45 @@ def systematics(scale):
         print(f"{h:>7g} {N:>7} {R:>4} {r.eta:>9.5f} {r.eta_stderr:>8.5f} {wall:>7.1f}", flush=True)
 
 
-def curve(ref_path, seeds, out=None):
-    with open(ref_path) as fh:
-        ref = json.load(fh)
+GRID = [(2000, 8, 30), (5000, 8, 40), (10000, 8, 80), (20000, 8, 100), (20000, 16, 200)]
+
+
+def curve(ref_path, seeds, out=None, grid=None):
+    if ref_path:
+        with open(ref_path) as fh:
+            ref = json.load(fh)
+        eta0 = ref.get("eta", ref.get("eta0"))
+        eta0_se = ref.get("eta_stderr", ref.get("eta0_stderr"))
+        source = os.path.basename(ref_path)
+    elif SYSTEM == "dilute":
+        eta0, eta0_se, source = ETA_DILUTE, 0.0, "exact: 5/8 x 1.016034"
+    else:
+        raise SystemExit("curve needs --reference for this system")
     table = []
-    eta0, k = ref["eta0"], ref["k"]
-    print(f"total error of eta* vs wall time at Fig. 5's point; reference eta0 = {eta0:.5f} +- "
-          f"{ref['eta0_stderr']:.5f} (a* -> 0 fit of long runs), plateau bias k a*^2 with k = {k:.3g}")
-    print(f"{'N':>6} {'R':>3} {'dur':>5} | {'wall s':>7} {'eta* (seed 1)':>13} {'stderr %':>8} {'bias %':>7} "
-          f"{'pred. %':>7} {'RMS err % over seeds':>20}")
-    grid = [(2000, 8, 30), (5000, 8, 40), (5000, 8, 80), (10000, 8, 80), (10000, 10, 150), (20000, 10, 200)]
-    for N, R, dur in grid:
-        walls, errs, ses, a2s = [], [], [], []
+    print(f"total error of eta* (default estimator {esmc.DEFAULTS['estimator']}, shear {esmc.DEFAULTS['shear']}) "
+          f"vs wall time, {SYSTEM}; reference {eta0:.5f} +- {eta0_se:.5f} ({source})")
+    print(f"{'N':>6} {'R':>3} {'dur':>5} | {'wall s':>7} {'stderr %':>8} {'bias %':>7} {'RMS %':>6} "
+          f"{'95% tot %':>9} {'CI cover':>8}")
+    for N, R, dur in grid or GRID:
+        walls, errs, ses, inside = [], [], [], []
         for sd in range(1, seeds + 1):
             r, wall = run(particles=N, replicas=R, seed=sd, duration=dur)
             walls.append(wall)
             errs.append(r.eta - eta0)
             ses.append(r.eta_stderr)
-            a2s.append(float(np.mean(r.replica_values["a_star2"])))
-            if sd == 1:
-                first = r.eta
+            inside.append(r.eta_ci95[0] <= eta0 <= r.eta_ci95[1])
         se = float(np.median(ses))
-        bias = k * float(np.mean(a2s))
-        pred = np.hypot(se, bias)
         rms = float(np.sqrt(np.mean(np.square(errs))))
-        print(f"{N:>6} {R:>3} {dur:>5} | {np.median(walls):>7.2f} {first:>13.5f} {100 * se / eta0:>8.2f} "
-              f"{100 * bias / eta0:>7.2f} {100 * pred / eta0:>7.2f} {100 * rms / eta0:>20.2f}", flush=True)
-        table.append(dict(particles=N, replicas=R, duration=dur, seeds=seeds, wall_s_median=float(np.median(walls)),
-                          stderr_rel=se / eta0, bias_rel=bias / eta0, predicted_rel=float(pred) / eta0,
-                          rms_error_rel=rms / eta0))
+        row = dict(particles=N, replicas=R, duration=dur, seeds=seeds, wall_s_median=float(np.median(walls)),
+                   stderr_rel=se / eta0, bias_rel=float(np.mean(errs)) / eta0,
+                   bias_stderr_rel=float(np.std(errs, ddof=1) / np.sqrt(len(errs))) / eta0,
+                   rms_error_rel=rms / eta0, total95_rel=1.96 * rms / eta0, ci_coverage=float(np.mean(inside)))
+        table.append(row)
+        print(f"{N:>6} {R:>3} {dur:>5} | {row['wall_s_median']:>7.2f} {100 * row['stderr_rel']:>8.2f} "
+              f"{100 * row['bias_rel']:>+7.2f} {100 * row['rms_error_rel']:>6.2f} {100 * row['total95_rel']:>9.2f} "
+              f"{row['ci_coverage']:>8.2f}", flush=True)
     if out:
         import datetime
-        import os
         import subprocess
         import tempfile
 
@@ -133,12 +148,11 @@ def curve(ref_path, seeds, out=None):
                                     cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip()
         except OSError:
             commit = ""
-        a2_default = float(np.mean([r["a2"] for r in ref["rows"] if abs(r["a0"] - esmc.DEFAULTS["shear"]) < 1e-12]
-                                   or [np.nan]))
         doc = dict(system=SYSTEMS[SYSTEM], system_label=f"{SYSTEM}: {SYSTEMS[SYSTEM]}", eta0=eta0,
-                   eta0_stderr=ref["eta0_stderr"], bias_rel_default=k * a2_default / eta0, cpu_count=os.cpu_count(),
+                   eta0_stderr=eta0_se, reference=source, estimator=esmc.DEFAULTS["estimator"],
+                   shear=list(esmc.DEFAULTS["shear"]), cpu_count=os.cpu_count(),
                    load_average_1min=os.getloadavg()[0], date=datetime.date.today().isoformat(), commit=commit,
-                   reference_file=os.path.basename(ref_path), rows=table)
+                   script="benchmarks/bench_esmc_estimator.py curve", rows=table)
         fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(out)), suffix=".tmp")
         with os.fdopen(fd, "w") as fh:
             json.dump(doc, fh, indent=1)
@@ -161,8 +175,8 @@ def main():
     elif args.part == "systematics":
         systematics(args.scale)
     else:
-        if not args.reference:
-            ap.error("curve needs --reference (the JSON of the reference part)")
+        if not args.reference and SYSTEM != "dilute":
+            ap.error("curve needs --reference (a long-run reference JSON) unless --system dilute")
         curve(args.reference, args.seeds, args.json)
 
 

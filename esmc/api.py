@@ -39,7 +39,7 @@ __all__ = ["simulate", "simulate_block", "combine", "SimulationResult", "Simulat
 
 VERSION = 2
 
-#: Default run parameters of :func:`simulate`, ``esmc run`` and ``esmc sweep``: :data:`esmc.defaults.RUN`
+#: Default run parameters of :func:`simulate`, ``esmc run`` and ``esmc sweep``: ``esmc.defaults.RUN``
 #: (the one place they are set; the argparse defaults and help texts read it too).
 DEFAULTS = _defaults.RUN
 #: ``burn_in="auto"`` is never shorter than this [-, 1/nu].
@@ -704,7 +704,7 @@ def simulate(
     shear : float or sequence of float
         Initial reduced shear rate :math:`a^*(0) = a/\\nu(T(0))` [-] (0: homogeneous
         state).  A sequence runs replica *r* at ``shear[r % len(shear)]``
-        (for ``estimator="extrapolate"``).  Default ``(0.1, 0.2)`` (:mod:`esmc.defaults`).
+        (for ``estimator="extrapolate"``).  Default ``(0.1, 0.2)`` (``esmc.defaults``).
     duration : float
         Run length in collision times :math:`s = \\int\\nu dt` [-].
     burn_in : float or "auto"
@@ -741,7 +741,7 @@ def simulate(
         Gaussian thermostat :math:`\\xi = \\zeta` (the paper's driven case).  ``False``
         runs without it (:math:`\\xi = 0`); only meaningful for elastic mixtures.
     bins : int, optional
-        Number of time-series bins (default :data:`esmc.defaults.BINS`).
+        Number of time-series bins (default ``esmc.defaults.BINS``).
     measure : str or sequence of str, optional
         Diagnostics to measure, among ``DIAGNOSTICS`` (``"eta"``, ``"pressure"``,
         ``"zeta"``, ``"gamma"``, ``"c"``, ``"literal"``); default all.  The others are

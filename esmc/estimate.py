@@ -32,7 +32,7 @@ Two estimators of :math:`\\eta^* = -\\lim P^*_{xy}/a^*` (eq. (64)):
     reported (with the standard error from the fit).  Removes the
     :math:`O(a^{*2})` bias at the price of more noise.
 
-``"auto"`` (the default, :mod:`esmc.defaults`)
+``"auto"`` (the default, ``esmc.defaults``)
     ``"extrapolate"`` when the run has two or more shear rates (the default
     ``shear = (0.1, 0.2)``), else ``"plateau"``.
 

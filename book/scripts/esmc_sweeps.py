@@ -46,7 +46,7 @@ COLUMNS = ("phi", "mass_ratio", "size_ratio", "x1", "alpha", "eta", "eta_err", "
            "eta_collisional", "eta_collisional_err", "replicas")
 EXTRA = ("shear", "a_star", "gamma_1", "gamma_1_err", "gamma_2", "gamma_2_err", "c_1", "c_1_err", "c_2", "c_2_err",
          "zeta", "zeta_err", "pressure", "pressure_err", "eta_theory", "eta_kinetic_theory", "wall_seconds", "seed",
-         "eta_ci95_lo", "eta_ci95_hi", "eta_bias_removed", "estimator")
+         "eta_ci95_lo", "eta_ci95_hi", "eta_bias_removed")
 
 
 def figure_points(name: str) -> list[dict]:
