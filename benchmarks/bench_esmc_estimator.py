@@ -101,7 +101,7 @@ def systematics(scale):
         print(f"{h:>7g} {N:>7} {R:>4} {r.eta:>9.5f} {r.eta_stderr:>8.5f} {wall:>7.1f}", flush=True)
 
 
-GRID = [(2000, 8, 30), (5000, 8, 40), (10000, 8, 80), (20000, 8, 100), (20000, 16, 200)]
+GRID = [(2000, 8, 30), (5000, 8, 40), (10000, 8, 80), (20000, 8, 100), (20000, 16, 100)]
 
 
 def curve(ref_path, seeds, out=None, grid=None):

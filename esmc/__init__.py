@@ -12,7 +12,7 @@ Modules: :mod:`esmc.state` (system, particles, initial state),
 :mod:`esmc.rng` (per-replica streams), :mod:`esmc.stream` (free streaming,
 thermostat), :mod:`esmc.collide` (collision stage, (67)-(70)),
 :mod:`esmc.measure` (O(1) measurements), :mod:`esmc.advance` (the step),
-:mod:`esmc.estimate` (eta* and errors), :mod:`esmc.checkpoint`,
+``esmc.defaults`` (the one set of defaults), :mod:`esmc.estimate` (eta* and errors), :mod:`esmc.checkpoint`,
 :mod:`esmc.api` (simulate, the API; replica blocks for sweeps), ``esmc.sweep`` (many
 points x replica blocks on the local cores or a Dask cluster), :mod:`esmc.cli`
 (``esmc run``, ``esmc sweep``).
