@@ -309,6 +309,8 @@ def _fmt(v, se=None):
 
 
 def _report(res) -> str:
+    import numpy as np
+
     th = res.theory or {}
     lines = []
     p = res.params
@@ -329,6 +331,12 @@ def _report(res) -> str:
         row(f"c_{i + 1}", float(res.c[i]), float(res.c_stderr[i]), th["c"][i] if "c" in th else None)
     row("zeta*", res.zeta, res.zeta_stderr, th.get("zeta"))
     row("p*", res.pressure, res.pressure_stderr, th.get("pressure"))
+    if res.eta is not None and res.eta_ci95 is not None and all(np.isfinite(res.eta_ci95)):
+        lines.append(f"  eta* 95 % interval [{res.eta_ci95[0]:.5g}, {res.eta_ci95[1]:.5g}] (Student t, "
+                     f"{res.eta_dof:.3g} dof; +- is one standard error); estimator {res.estimator}"
+                     + (f", which removed the plateau's non-Newtonian bias {res.eta_bias:+.3g} (k = {res.eta_slope:.3g} +- "
+                        f"{res.eta_slope_stderr:.2g})" if res.estimator == "extrapolate" else
+                        " (not bias-corrected: k a*^2 remains)"))
     lines.append(f"  mean a* in the window {res.a_star:.4g}; {res.collisions_per_particle:.4g} collisions per particle; "
                  f"{res.candidates:.4g} candidates, {res.collisions:.4g} collisions; {res.wall_seconds:.3g} s")
     if res.theory is None:
