@@ -133,7 +133,8 @@ def _even_horner(expr):
 
 def enskog_functions():
     n, K = S.NMAX, SE.KMAX
-    lam = tuple(_even_horner(e) for e in SE.lambda_cores(n))
+    W_ = sp.Symbol("w", real=True)
+    lam = tuple(PRE * A_ ** (p + 1) * W_**p * (u * W_ + v) for p, (u, v) in enumerate(SE.lambda_closed_form(n)))
     k1, k2 = SE.collisional_moments(n)
     if any(e != 0 for e in k1[1:] + k2[1:]):  # derivations.sonine_enskog: only X_{i,0} enters (22)
         raise AssertionError(f"collisional transfer: higher Sonine moments do not vanish: {k1}, {k2}")
@@ -141,15 +142,18 @@ def enskog_functions():
     mom = tuple(_horner(c) for k in range(1, K + 1) for c in W[k])
     M = SE.maxwell_moments(K)
     width = 1 + 2 * (K - 1)
+    Q, KQ = SE.quadratic_moment_cores(SE.QMAX), SE.QMAX
+    quad = tuple(_horner(Q[k, mm, l]) for k in range(1, KQ + 1) for mm in range(2, KQ + 1) for l in range(2, KQ + 1))
     pair_args = ((b1, "b_i"), (b2, "b_j"), (mu, "mu_ji"), (alpha, "alpha"))
     doc_args = ENSKOG_PAIR_DOC
     return [
         Function(
             "lambda_sonine", pair_args, lam,
             f"T_i Lambda~^p_ij per n_j sigma_ij^3 chi_ij, p < {n}: the shift term (C2) projected on V_xV_y S_p\n"
-            f"    (derivations.sonine_enskog.lambda_pair; p = 0 is (49)/(C6), granvisc._generated.pairs.lambda_pair).\n"
-            f"{doc_args}",
-            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA), ("pre", sp.pi)),
+            f"    (derivations.sonine_enskog.lambda_pair; p = 0 is (49)/(C6), granvisc._generated.pairs.lambda_pair),\n"
+            f"    in the closed form pi A^(p+1) w^p (u_p w + v_p), w = A (1 + theta)/theta - 2\n"
+            f"    (derivations.sonine_enskog.lambda_closed_form).\n{doc_args}",
+            prelude=(("A", mu * (1 + alpha)), ("w", A_ * (b1 + b2) / b2 - 2), ("pre", sp.pi)),
         ),
         Function(
             "moments_sonine", pair_args, mom,
@@ -158,6 +162,14 @@ def enskog_functions():
             f"    Returns {K} x {width} values, index (k - 1)*{width} + r: r = 0 the Maxwellian value, r = m - 1\n"
             f"    the coefficient of a_(i,m), r = {K - 1} + m - 1 that of a_(j,m)\n"
             f"    (derivations.sonine_enskog.moment_cores).\n{doc_args}",
+            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
+                     ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
+        ),
+        Function(
+            "moments_quadratic", pair_args, quad,
+            f"Coefficients of a_(i,m) a_(j,l) in the collision moments of moments_sonine, k = 1..{KQ}, m, l = 2..{KQ};\n"
+            f"    index (k - 1)*{(KQ - 1) ** 2} + (m - 2)*{KQ - 1} + (l - 2) (derivations.sonine_enskog.quadratic_moment_cores).\n"
+            f"{doc_args}",
             prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
                      ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
         ),
@@ -190,7 +202,8 @@ def build() -> dict:
          f"#: orders of elastic_one_species\nNMAX_ELASTIC = {NMAX_ELASTIC}\n"),
         ("sonine_enskog", enskog_functions(), ENSKOG_DOC,
          f"#: Sonine orders of lambda_sonine (p < NMAX)\nNMAX = {S.NMAX}\n"
-         f"#: largest Sonine coefficient a_K of moments_sonine (moments k = 1..KMAX)\nKMAX = {SE.KMAX}\n"),
+         f"#: largest Sonine coefficient a_K of moments_sonine (moments k = 1..KMAX)\nKMAX = {SE.KMAX}\n"
+         f"#: largest K of moments_quadratic\nQMAX = {SE.QMAX}\n"),
     ):
         files.update(_build_module(inputs, stem, fns, doc, consts))
     return files

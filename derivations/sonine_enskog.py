@@ -58,6 +58,8 @@ from .symbols import alpha, b1, b2, mu
 NMAX = S.NMAX
 #: largest Sonine coefficient index K of the homogeneous state (a_2..a_KMAX; moments k <= KMAX)
 KMAX = 5
+#: largest K of the quadratic (a_{i,m} a_{j,l}) collision moments, for the "products kept" variant
+QMAX = 3
 
 _TH = sp.Symbol("theta")  # the ring's symbols
 _A = sp.Symbol("A")
@@ -126,6 +128,34 @@ def lambda_cores(nmax=NMAX):
     for p in range(nmax):
         Sp = S.sonine_coefficients(p)
         out.append(sp.factor(sum(Sp[r] * E[r] for r in range(p + 1))))
+    return tuple(out)
+
+
+W_SYM = sp.Symbol("w")  # A (1 + theta)/theta - 2, zero in the elastic equal-temperature limit
+
+
+@lru_cache(maxsize=None)
+def lambda_closed_form(nmax=NMAX):
+    """Each :math:`T_i\\tilde\\Lambda^p_{ij}` as :math:`\\pi A^{p+1}w^p(u_pw + v_p)`, :math:`w = A(1+\\theta)/\\theta - 2`.
+
+    Found by expanding :func:`lambda_cores` in w (asserted exact for every p < nmax):
+    :math:`u_p = -\\frac25(-1)^p\\Gamma(p+\\frac52)/(\\Gamma(\\frac52)p!)` and :math:`v_p = u_p(2p+2)/(2p+3)`.
+    In the elastic equal-temperature limit :math:`A(1+\\theta) = 2\\theta` (w = 0): every p >= 1 row
+    vanishes (Enskog's dense kinetic problem is the dilute one rescaled).  Numerically the form is
+    well conditioned (the z = A(1+theta)/theta polynomial cancels up to 1e5 at p = 5).
+    Returns ((u_p, v_p), ...).
+    """
+    out = []
+    for p, e in enumerate(lambda_cores(nmax)):
+        q = sp.expand(sp.cancel((e / (sp.pi * _A ** (p + 1))).xreplace({_A: (W_SYM + 2) * _TH / (1 + _TH)})))
+        poly = sp.Poly(q, W_SYM)
+        if q.has(_TH) or poly.degree() != p + 1 or any(poly.coeff_monomial(W_SYM**k) != 0 for k in range(p)):
+            raise AssertionError(f"lambda_{p} is not pi A^(p+1) w^p (u w + v): {q}")
+        u, v = poly.coeff_monomial(W_SYM ** (p + 1)), poly.coeff_monomial(W_SYM**p)
+        want_u = -sp.Rational(2, 5) * (-1) ** p * sp.gamma(p + sp.Rational(5, 2)) / (sp.gamma(sp.Rational(5, 2))
+                                                                                   * sp.factorial(p))
+        assert u == want_u and v == u * sp.Rational(2 * p + 2, 2 * p + 3), (p, u, v)
+        out.append((u, v))
     return tuple(out)
 
 
@@ -217,3 +247,30 @@ def moment_cores(kmax=KMAX):
 def moment_pair(kmax=KMAX):
     """:func:`moment_cores` as expressions in (b_1, b_2, mu_21, alpha) (times :math:`b_1^{-1/2}`)."""
     return {k: [S._restore(c) for c in row] for k, row in moment_cores(kmax).items()}
+
+
+@lru_cache(maxsize=None)
+def quadratic_moment_cores(kmax=QMAX):
+    """Coefficients of :math:`a_{1,m}a_{2,l}` in :math:`W_k` (:func:`moment_cores`), k = 1..kmax, m, l = 2..kmax.
+
+    :math:`f_1f_2 = f_{1,M}f_{2,M}[1+\\sum a_{1,m}S_m][1+\\sum a_{2,l}S_l]`: the moments of (35) are exactly
+    quadratic in the coefficients of the truncated distributions; these are the bilinear terms that the
+    linear convention drops.  {(k, m, l): Core}.
+    """
+    v = S._vectors()
+    th = S._c(S.TH)
+    xp = S._powers(v["v1pv1p"], kmax)
+    x1 = S._powers(v["v1v1"], kmax)
+    x2 = S._powers(th * v["v2v2"], kmax)
+
+    def poly(xs, m):
+        return sum((xs[r] * S._c(cr) for r, cr in enumerate(scalar_sonine_coefficients(m))), S.SR.zero)
+
+    out = {}
+    for k in range(1, kmax + 1):
+        d = v["sg"] * (xp[k] - x1[k])
+        for m in range(2, kmax + 1):
+            dm = d * poly(x1, m)
+            for l in range(2, kmax + 1):
+                out[k, m, l] = S.integrate(dm * poly(x2, l))
+    return out

@@ -62,6 +62,8 @@ __all__ = ["NMAX", "KMAX", "SonineState", "homogeneous_state_sonine", "kinetic_v
 NMAX = _S.NMAX
 #: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
 KMAX = _E.KMAX
+#: largest K of the products-kept variant (homogeneous_state_sonine(..., linear=False))
+QMAX = _E.QMAX
 
 
 def _pair_blocks(b_i, b_j, mu_ji, mu_ij, alpha, n):
@@ -193,7 +195,7 @@ class SonineState:
     ----------
     gamma : (..., s) temperature ratios T_i/T; a : (..., s, K - 1) a_{i,2}..a_{i,K} (empty for K = 0);
     c : (..., s) c_i = 2 a_{i,2} of (43); zeta : (...) zeta* = zeta^(0)/nu; status : (...) int;
-    K : the order; mixture : the mixture.
+    K : the order; mixture : the mixture; linear : the convention (see :func:`_kstate_eval`).
     """
 
     gamma: np.ndarray
@@ -203,6 +205,8 @@ class SonineState:
     status: np.ndarray
     K: int
     mixture: Mixture | None = field(default=None, repr=False)
+    #: False: the products-kept variant (``homogeneous_state_sonine(..., linear=False)``)
+    linear: bool = True
 
 
 def _moments(b_i, b_j, mu_ji, alpha, K):
@@ -213,7 +217,7 @@ def _moments(b_i, b_j, mu_ji, alpha, K):
     return W[:, cols]
 
 
-def _kstate_eval(m, x, w, alpha, logt, K):
+def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
 
     The moment equations (35) times (b_iV^2)^k, k = 1..K (derivations/sonine_enskog.py):
@@ -222,7 +226,13 @@ def _kstate_eval(m, x, w, alpha, logt, K):
     Linearized as today's K = 2 convention: the product
     :math:`\\zeta_i\\langle x^k\\rangle_i = [\\zeta_i^{(0)} + \\delta\\zeta_i(a)][M_{k0} + \\sum_mM_{km}a_{i,m}]`
     keeps :math:`\\zeta_i^{(0)}M_{km}a_{i,m} + M_{k0}\\delta\\zeta_i` and drops :math:`\\delta\\zeta_i\\,a`; the
-    collision moments are linear in a (products a_{i,m}a_{j,l} not derived).  Linear in a at fixed gamma.
+    collision moments are linear in a.  Linear in a at fixed gamma.
+
+    ``linear=False`` (K <= QMAX): "products kept": the moment equations of the truncated
+    distribution exactly, i.e. with the bilinear collision moments :math:`a_{i,m}a_{j,l}Q^{ij}_{kml}`
+    (``moments_quadratic``) in :math:`W_k` and in :math:`\\zeta_i`, and the full product
+    :math:`\\zeta_i(a)\\langle x^k\\rangle_i(a)`: quadratic in a, solved by Newton from the linear solution
+    (central differences, exact for a quadratic residual up to rounding).
     """
     P, s = m.shape
     e = np.exp(logt)
@@ -255,10 +265,45 @@ def _kstate_eval(m, x, w, alpha, logt, K):
             r[:, i, kk] = -(L0[:, i, k - 1] + k * Z0[:, i] * Mm[k, 0])
     a = np.linalg.solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk, 1))[..., 0].reshape(P, s, nk)
     zeta = Z0 + np.einsum("pilm,plm->pi", Zl, a)
+    if linear:
+        return gamma, a, zeta
+    if K > QMAX:
+        raise ValueError(f"the products-kept variant is derived for K <= {QMAX}; got K = {K}")
+    # bilinear moments per (i, j): Q[p, i, j, k, m, l] (k = 1..K, m, l = 2..K)
+    Q = np.zeros((P, s, s, K, nk, nk))
+    for i in range(s):
+        for j in range(s):
+            mu_ji = m[:, j] / (m[:, i] + m[:, j])
+            t = np.array(np.broadcast_arrays(*_E.moments_quadratic(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
+                         dtype=float).reshape((QMAX, QMAX - 1, QMAX - 1, P))[:K, :nk, :nk]
+            Q[:, i, j] = w[:, i, j, None, None, None] * np.moveaxis(t, -1, 0)
+    Mk = np.array([[Mm[k, mm] for mm in range(2, K + 1)] for k in range(K + 1)])
+
+    def residual(a):
+        # W_k(a) per species, k = 1..K: linear + bilinear
+        Wk = L0 + np.einsum("pikln,pln->pik", Ll, a) + np.einsum("pijkml,pim,pjl->pik", Q, a, a)
+        z = -2.0 / 3.0 * Wk[:, :, 0]
+        R = np.stack([Wk[:, :, k - 1] + k * z * (Mm[k, 0] + np.einsum("m,pim->pi", Mk[k], a))
+                      for k in range(2, K + 1)], axis=-1)
+        return R.reshape(P, s * nk), z
+
+    h = 1e-4
+    for _ in range(30):
+        R, _ = residual(a)
+        J = np.empty((P, s * nk, s * nk))
+        for c in range(s * nk):
+            d = np.zeros(s * nk)
+            d[c] = h
+            J[:, :, c] = (residual(a + d.reshape(s, nk))[0] - residual(a - d.reshape(s, nk))[0]) / (2 * h)
+        step = np.linalg.solve(J, -R[..., None])[..., 0].reshape(P, s, nk)
+        a = a + step
+        if np.all(np.abs(step) <= 1e-15 + 1e-13 * np.abs(a)):
+            break
+    _, zeta = residual(a)
     return gamma, a, zeta
 
 
-def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50):
+def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
     """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <= 0.5).
 
     Returns (logt, converged); converged: the last step below 1e-13 and the residual below 1e-9 of the
@@ -272,13 +317,13 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50):
     converged = np.zeros(P, dtype=bool)
     h = 1e-7
     for _ in range(maxiter):
-        _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
         F = z[:, :-1] - z[:, -1:]
         J = np.empty((P, s - 1, s - 1))
         for k in range(s - 1):
             lt = logt.copy()
             lt[:, k] += h
-            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K)
+            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear)
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
         fine = np.all(np.isfinite(J), axis=(1, 2)) & (np.abs(np.linalg.det(np.where(np.isfinite(J), J, 1.0))) > 0)
         step = np.zeros((P, s - 1))
@@ -289,18 +334,21 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50):
         converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
         if np.all(converged | ~ok):
             break
-    _, _, z = _kstate_eval(m, x, w, alpha, logt, K)
+    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
     return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu)
 
 
 def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
-                             maxiter: int = 50) -> SonineState:
+                             maxiter: int = 50, linear: bool = True) -> SonineState:
     """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K} (stage 4 of the Sonine-order issue).
 
     K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants
     False/True; ``a = c/2``); K in 3..KMAX solves the moment equations of :func:`_kstate_eval` for
     the temperature ratios (equal partial cooling rates, Newton in ln(T_i/T_s) from the K = 2 root,
     finite-difference Jacobian) and the a_{i,m} (linear at fixed ratios).  One species: no root.
+
+    ``linear=False`` keeps the products (K = 2, 3; :func:`_kstate_eval`); K = 2 then differs from the
+    library's state (which is linear), so it is solved here as well.
     """
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
@@ -309,7 +357,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     shape = mixture.shape
-    if K <= 2:
+    if K == 0 or (K == 2 and linear):
         a = (np.asarray(base.c)[..., None] / 2.0) if K == 2 else np.zeros(shape + (s, 0))
         return SonineState(gamma=base.gamma, a=a, c=np.asarray(base.c), zeta=base.zeta, status=base.status, K=K,
                            mixture=mixture)
@@ -320,8 +368,8 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
     logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
     logt = logt - logt[:, -1:]
-    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter)
-    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K)
+    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter, linear)
+    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
     zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference)
     good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))
     status = np.where(ok & ~good, status | _st.NO_CONVERGENCE, status)
@@ -335,7 +383,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     zeta = np.where(bad, np.nan, zeta)
     return SonineState(gamma=gamma.reshape(shape + (s,)), a=a.reshape(shape + (s, K - 1)),
                        c=2.0 * a[:, :, 0].reshape(shape + (s,)), zeta=zeta.reshape(shape),
-                       status=status.reshape(shape), K=K, mixture=mixture)
+                       status=status.reshape(shape), K=K, mixture=mixture, linear=bool(linear))
 
 
 def _state_for(mixture, K, state, engine="auto", on_failure="raise"):

@@ -417,8 +417,7 @@ def test_lambda_sonine_against_cubature_of_c2(point):  # ~3.5 s each (655k nodes
     # the p = 5 integrand cancels in the cubature too), measured 4e-14 of the largest element
     np.testing.assert_allclose(want, exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
     got = np.array(FE.lambda_sonine(bi, bj, mji, a))
-    # the float rendering: the A-Horner polynomial of p = 5 cancels, measured 3.3e-11 at point0 (stage 5)
-    np.testing.assert_allclose(got, want, rtol=3e-10)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * np.max(np.abs(exact)))  # as above: the cubature's
     from granvisc._generated import pairs as P
 
     assert got[0] == pytest.approx(P.lambda_pair(bi, bj, mji, a), rel=1e-14)  # p = 0 is (49)/(C6)
@@ -432,6 +431,22 @@ def test_lambda_p0_is_todays_lambda_symbolically():
     from derivations import viscosity as V
 
     assert sp.simplify(SE.lambda_pair(1)[0] - V.lambda_pair()[0]) == 0
+
+
+def test_lambda_closed_form_at_rational_points():
+    """pi A^(p+1) w^p (u_p w + v_p), u_p = -(2/5)(-1)^p Gamma(p+5/2)/(Gamma(5/2) p!), v_p = u_p (2p+2)/(2p+3),
+    w = A(1+theta)/theta - 2 (found by the derivation), against the 50-digit twin of the generated code at
+    points where it is evaluated with exact rational inputs (1e-40: 50-digit arithmetic)."""
+    mpmath.mp.dps = 50
+    for bi, bj, mji, a in [(1, mpmath.mpf(7) / 3, mpmath.mpf(3) / 8, mpmath.mpf(3) / 5), (2, 1, mpmath.mpf(1) / 2, 1)]:
+        bi, bj = mpmath.mpf(bi), mpmath.mpf(bj)
+        A = mji * (1 + a)
+        w = A * (1 + bj / bi) / (bj / bi) - 2
+        g = QE.lambda_sonine(bi, bj, mji, mpmath.mpf(a))
+        for p in range(N):
+            u = -mpmath.mpf(2) / 5 * (-1) ** p * mpmath.gamma(p + 2.5) / (mpmath.gamma(2.5) * mpmath.factorial(p))
+            want = mpmath.pi * A ** (p + 1) * w**p * (u * w + u * (2 * p + 2) / (2 * p + 3))
+            assert abs(g[p] - want) <= mpmath.mpf(10) ** -40 * (1 + abs(want))
 
 
 def test_lambda_higher_rows_vanish_for_elastic_equal_temperatures():
@@ -463,9 +478,15 @@ def test_enskog_float_against_50_digits(bi, bj, mji, a):
     mpmath.mp.dps = 50
     args = (mpmath.mpf(bi), mpmath.mpf(bj), mpmath.mpf(mji), mpmath.mpf(a))
     f, g = FE.lambda_sonine(bi, bj, mji, a), QE.lambda_sonine(*args)
-    sc = max(abs(float(v)) for v in g)
-    # measured worst 4e-14 of the largest element (theta = 1e3); 1e-11 leaves room for other platforms
-    assert max(abs(x - float(y)) for x, y in zip(f, g)) < 1e-11 * sc
+    # the closed form pi A^(p+1) w^p (u_p w + v_p): per element, measured worst 1.6e-14 (alpha = 0.999999, where
+    # w = A(1+theta)/theta - 2 -> 0 carries the rounding of its inputs); 1e-12 leaves room for other platforms
+    for x, y in zip(f, g):
+        assert abs(x - float(y)) <= 1e-12 * abs(float(y))
+    f, g = FE.moments_quadratic(bi, bj, mji, a), QE.moments_quadratic(*args)
+    nq = (FE.QMAX - 1) ** 2
+    for k in range(FE.QMAX):  # per moment k, relative to the row's largest entry: measured 1e-14
+        row = [float(v) for v in g[k * nq:(k + 1) * nq]]
+        assert max(abs(x - y) for x, y in zip(f[k * nq:(k + 1) * nq], row)) < 1e-11 * max(abs(v) for v in row)
     f, g = FE.moments_sonine(bi, bj, mji, a), QE.moments_sonine(*args)
     K, width = FE.KMAX, 2 * FE.KMAX - 1
     for k in range(K):  # per moment k (the rows of one equation): relative to the row's largest entry
@@ -677,3 +698,32 @@ def test_sonine_coefficients_table_and_binary_state():
         GS.shear_viscosity_sonine(mix, 2, cumulants=4, state=st)
     with pytest.raises(ValueError):
         GS.shear_viscosity_sonine(mix, 2, cumulants=3, state=gv.homogeneous_state(mix))
+
+
+def test_products_kept_variant_one_species_against_a_direct_moment_integration():
+    """K = 2, products kept (linear=False): the moment equations of f_M (1 + a_2 S_2) exactly,
+    W_2(a) + 2 zeta(a) <x^2>(a) = 0, zeta = -(2/3) W_1(a), W_k(a) = E[d_k] + a E[d_k (S(x1) + S(x2))]
+    + a^2 E[d_k S(x1) S(x2)] (both partners carry a_2), a cubic in a_2; here every coefficient by cubature of the defining integrals and the root nearest the
+    linear one by numpy.roots."""
+    grid = _cub_grid((7, 7, 5, 8))  # degree <= 13 in y, |g|, <= 9 in u: exact
+    al = [0.9, 0.6, 0.3]
+    one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=al)
+    nl = GS.homogeneous_state_sonine(one, 2, linear=False)
+    lin = GS.homogeneous_state_sonine(one, 2)
+    V1, V2, s, w = _physical(grid, 1.0, 1.0)
+    for p, a_ in enumerate(al):
+        sg = _dot(s, V1 - V2)
+        V1p = V1 - (0.5 * (1 + a_) * sg)[:, None] * s
+        x1, x2, x1p = _dot(V1, V1), _dot(V2, V2), _dot(V1p, V1p)
+        S1, S2 = _scalar_sonine(2, x1), _scalar_sonine(2, x2)
+        W = [[np.dot(w, sg * (x1p**k - x1**k) * f) for f in (1.0, S1 + S2, S1 * S2)] for k in (1, 2)]
+        P1 = np.poly1d([W[0][2], W[0][1], W[0][0]]) * (-2 / 3)  # zeta(a)
+        P2 = np.poly1d([W[1][2], W[1][1], W[1][0]])
+        cubic = P2 + 2 * P1 * np.poly1d([15 / 4, 15 / 4])  # <x^2> = 15/4 (1 + a_2)
+        roots = cubic.roots
+        roots = roots[np.abs(roots.imag) < 1e-12].real
+        want = roots[np.argmin(np.abs(roots - lin.a[p, 0, 0]))]
+        assert nl.a[p, 0, 0] == pytest.approx(want, rel=1e-10)  # exact rules: measured 1e-13
+    # the products matter only at strong inelasticity: relative change of a_2 (measured 2e-4, 0.3 %, 3 %)
+    print("\none species, K = 2: a_2 linear vs products kept:", lin.a[:, 0, 0], nl.a[:, 0, 0])
+    assert abs(nl.a[0, 0, 0] / lin.a[0, 0, 0] - 1) < 1e-3 and abs(nl.a[2, 0, 0] / lin.a[2, 0, 0] - 1) < 0.05
