@@ -109,10 +109,14 @@ def copy_tree(dest, root=ROOT):
         conftest.write_text(conftest.read_text() + CONFTEST_PATCH)
 
 
-def environment(copy):
+def environment(copy, cache=None):
+    """The test environment of the copy.  ``cache``: Numba's cache directory, a fresh one per mutant --
+    Numba invalidates a cached kernel only when *its own* source file changes, not when a function it
+    calls (in another file) does, so a cache shared between mutants would carry one mutant's compiled
+    code into the next (observed: every later simulation mutant "killed" by the first one's code)."""
     env = dict(os.environ)
     env["PYTHONPATH"] = str(copy)
-    env["NUMBA_CACHE_DIR"] = str(Path(copy) / ".numba_cache")
+    env["NUMBA_CACHE_DIR"] = str(cache if cache is not None else Path(copy) / ".numba_cache")
     env["PYTHONDONTWRITEBYTECODE"] = "1"
     env.pop("HYPOTHESIS_PROFILE", None)  # the derandomized default profile
     return env
@@ -129,9 +133,9 @@ def verify_imports(copy):
     return out
 
 
-def _run(cmd, cwd, timeout):
+def _run(cmd, cwd, timeout, cache=None):
     """subprocess.run, but the child (and its children) are killed if this process is interrupted."""
-    proc = subprocess.Popen(cmd, cwd=cwd, env=environment(cwd), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    proc = subprocess.Popen(cmd, cwd=cwd, env=environment(cwd, cache), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, start_new_session=True)
     try:
         out, err = proc.communicate(timeout=timeout)
@@ -145,7 +149,7 @@ def _run(cmd, cwd, timeout):
 _FAILED = re.compile(r"^(FAILED|ERROR) (\S+)", re.M)
 
 
-def run_tests(copy, args, marker, timeout):
+def run_tests(copy, args, marker, timeout, cache=None):
     """Run pytest in the copy; returns (killed, first failing test or reason, seconds)."""
     # -W: hypothesis's failure report touches mypy_extensions.TypedDict, whose DeprecationWarning the
     # suite's filterwarnings = error turns into an INTERNALERROR instead of a failure report
@@ -153,7 +157,7 @@ def run_tests(copy, args, marker, timeout):
            "-W", "ignore:mypy_extensions.TypedDict:DeprecationWarning", "-m", marker, *args]
     t = time.perf_counter()
     try:
-        proc = _run(cmd, copy, timeout)
+        proc = _run(cmd, copy, timeout, cache)
     except subprocess.TimeoutExpired:
         return True, f"(timeout after {timeout} s)", time.perf_counter() - t
     dt = time.perf_counter() - t
@@ -168,8 +172,8 @@ def run_tests(copy, args, marker, timeout):
     return True, f"(pytest exit {proc.returncode})", dt
 
 
-def regenerate(copy, timeout):
-    proc = _run([sys.executable, "-m", "derivations"], copy, timeout)
+def regenerate(copy, timeout, cache=None):
+    proc = _run([sys.executable, "-m", "derivations"], copy, timeout, cache)
     if proc.returncode != 0:
         raise RuntimeError(f"python -m derivations failed in the copy:\n{proc.stdout}\n{proc.stderr}")
     return proc.stdout.strip().splitlines()[-1] if proc.stdout.strip() else ""
@@ -215,8 +219,9 @@ def main(argv=None):
         print(f"  imports {p}")
     rows = []
     try:
-        for m in mutants:
+        for index, m in enumerate(mutants):
             t0 = time.perf_counter()
+            cache = tmp / "numba" / str(index)  # fresh per mutant (see environment)
             target = work / m["file"]
             src = target.read_text()
             assert src.count(m["old"]) == 1, m["name"]
@@ -224,12 +229,12 @@ def main(argv=None):
             note = ""
             try:
                 if m["regen"]:
-                    note = regenerate(work, args.timeout)
+                    note = regenerate(work, args.timeout, cache)
                 sel = [] if args.full else m["tests"]
-                killed, by, _ = run_tests(work, sel, "not slow", args.timeout)
+                killed, by, _ = run_tests(work, sel, "not slow", args.timeout, cache)
                 suite = "default"
                 if not killed and m["slow"] and not args.no_slow:
-                    killed, by, _ = run_tests(work, m["slow"], "slow", args.timeout)
+                    killed, by, _ = run_tests(work, m["slow"], "slow", args.timeout, cache)
                     suite = "slow"
             finally:
                 # restore the copy: the mutated file, and the generated code a regeneration rewrote
@@ -238,6 +243,7 @@ def main(argv=None):
                     gen = work / "granvisc" / "_generated"
                     shutil.rmtree(gen)
                     shutil.copytree(pristine / "granvisc" / "_generated", gen)
+                shutil.rmtree(cache, ignore_errors=True)
             dt = time.perf_counter() - t0
             rows.append((m["name"], m["stage"], (f"{by} [{suite}]" if killed else "SURVIVED " + by), dt, killed))
             print(f"{m['name']:48s} {m['stage']:22s} {'killed' if killed else 'SURVIVED':8s} {dt:7.1f} s  {by}"
