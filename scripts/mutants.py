@@ -184,7 +184,7 @@ MUTANTS = [
        "v.std(axis=0, ddof=1) / np.sqrt(v.shape[0])", "v.std(axis=0, ddof=0) / np.sqrt(v.shape[0])",
        ESMC_STAGES, ESMC_SLOW),
     _m("sim-estimator-fit-weights", "estimator", "esmc/estimate.py",
-       "ws.append(1.0 / max(", "ws.append((1.0 + len(ws)) / max(", ESMC_STAGES, ESMC_SLOW),
+       "        ws.append(1.0 / max(float(se)", "        ws.append((1.0 + len(ws)) / max(float(se)", ESMC_STAGES, ESMC_SLOW),
     _m("sim-estimator-cumulant-1pct", "estimator", "esmc/estimate.py",
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.0)",
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.01)", ESMC_STAGES, ESMC_SLOW),
