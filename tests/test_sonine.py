@@ -727,3 +727,42 @@ def test_products_kept_variant_one_species_against_a_direct_moment_integration()
     # the products matter only at strong inelasticity: relative change of a_2 (measured 2e-4, 0.3 %, 3 %)
     print("\none species, K = 2: a_2 linear vs products kept:", lin.a[:, 0, 0], nl.a[:, 0, 0])
     assert abs(nl.a[0, 0, 0] / lin.a[0, 0, 0] - 1) < 1e-3 and abs(nl.a[2, 0, 0] / lin.a[2, 0, 0] - 1) < 0.05
+
+
+def _moments_by_cubature(b_i, b_j, mu_ji, alpha, K, grid, quadratic=False):
+    """Defining integrals of moments_sonine (or moments_quadratic): E[(s.g)((b_iV_1'^2)^k - (b_iV_1^2)^k) * weight]
+    with weight 1, S_m(b_iV_1^2), S_m(b_jV_2^2) (or S_m(b_iV_1^2) S_l(b_jV_2^2)), per n_i n_j sigma^2 chi."""
+    V1, V2, s, w = _physical(grid, b_i, b_j)
+    sg = _dot(s, V1 - V2)
+    V1p = V1 - (mu_ji * (1 + alpha) * sg)[:, None] * s
+    x1, x2, x1p = b_i * _dot(V1, V1), b_j * _dot(V2, V2), b_i * _dot(V1p, V1p)
+    S1 = {m: _scalar_sonine(m, x1) for m in range(2, K + 1)}
+    S2 = {m: _scalar_sonine(m, x2) for m in range(2, K + 1)}
+    rows = []
+    for k in range(1, K + 1):
+        d = w * sg * (x1p**k - x1**k)
+        if quadratic:
+            rows.append([np.dot(d, S1[m] * S2[l]) for m in range(2, K + 1) for l in range(2, K + 1)])
+        else:
+            rows.append([d.sum()] + [np.dot(d, S1[m]) for m in range(2, K + 1)] + [np.dot(d, S2[m]) for m in range(2, K + 1)])
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("K", [4, pytest.param(5, marks=pytest.mark.slow)])  # K = 5: ~6 s (1 M nodes), kept slow
+def test_homogeneous_moments_against_cubature(K):
+    """Every generated homogeneous moment (k <= K, and the bilinear ones k, m, l <= QMAX) at an inelastic
+    two-temperature point, against a cubature of its defining integral (exact rules: degree 4K + 1 in y, |g|)."""
+    n = 2 * K + 1
+    grid = _cub_grid((n, n, K + 2, 2 * K + 2))
+    bi, bj, mji, a = 0.9, 1.3, 0.35, 0.75
+    want = _moments_by_cubature(bi, bj, mji, a, K, grid)
+    W = np.array(FE.moments_sonine(bi, bj, mji, a)).reshape(FE.KMAX, 2 * FE.KMAX - 1)[:K]
+    cols = [0] + list(range(1, K)) + list(range(FE.KMAX, FE.KMAX + K - 1))
+    for k in range(K):  # per moment, relative to the row's largest entry: measured 3e-14
+        np.testing.assert_allclose(W[k, cols], want[k], rtol=0, atol=1e-11 * np.max(np.abs(want[k])))
+    Kq = FE.QMAX
+    wq = _moments_by_cubature(bi, bj, mji, a, Kq, _cub_grid((3 * Kq + 1, 3 * Kq + 1, Kq + 3, 3 * Kq + 2)),
+                              quadratic=True)
+    Q = np.array(FE.moments_quadratic(bi, bj, mji, a)).reshape(Kq, (Kq - 1) ** 2)
+    for k in range(Kq):
+        np.testing.assert_allclose(Q[k], wq[k], rtol=0, atol=1e-11 * np.max(np.abs(wq[k])))
