@@ -766,3 +766,70 @@ def test_homogeneous_moments_against_cubature(K):
     Q = np.array(FE.moments_quadratic(bi, bj, mji, a)).reshape(Kq, (Kq - 1) ** 2)
     for k in range(Kq):
         np.testing.assert_allclose(Q[k], wq[k], rtol=0, atol=1e-11 * np.max(np.abs(wq[k])))
+
+
+def _mp_system(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, dens):
+    """The order-n system of one point at 50 digits from the _mp twins, written out here from the equations of
+    granvisc.sonine's docstring (not from its code): rows (i, p), columns (j, q)."""
+    from granvisc._generated import pairs_mp as PQ
+
+    mp = mpmath.mpf
+    s = len(m)
+    M = mpmath.matrix(s * n, s * n)
+    rhs = mpmath.matrix(s * n, 1)
+    Nn = Q.NMAX
+    norms, dil = Q.norms(), Q.dilation()
+    for i in range(s):
+        bi = mp(m[i]) / (2 * mp(gamma[i]))
+        rhs[i * n] = 1 / mp(gamma[i])
+        for j in range(s):
+            bj = mp(m[j]) / (2 * mp(gamma[j]))
+            sig = (mp(d[i]) + mp(d[j])) / 2
+            wij = mp(x[j]) * sig**2 * mp(chi[i][j])
+            mji = mp(m[j]) / (mp(m[i]) + mp(m[j]))
+            a = mp(alpha[i][j])
+            t = Q.tau_pair(bi, bj, mji, 1 - mji, a)
+            for p in range(n):
+                for q in range(n):
+                    M[i * n + p, i * n + q] += wij * t[p * Nn + q]
+                    if j != i:
+                        M[i * n + p, j * n + q] += wij * t[Nn * Nn + p * Nn + q]
+                    else:
+                        M[i * n + p, i * n + q] += wij * t[Nn * Nn + p * Nn + q]
+            f1, f2 = PQ.tau_first_slot_pair(bi, bj, mji, a), PQ.tau_second_slot_pair(bi, bj, mji, a)
+            if j == i:  # c_i terms of (C7) in the leading block; first and second slot both carry c_i
+                M[i * n, i * n] += wij * (f1[1] + f1[2] + f2[1] + f2[2]) * mp(c[i])
+            else:
+                M[i * n, i * n] += wij * f1[2] * mp(c[j])
+                M[i * n, j * n] += wij * f2[1] * mp(c[i])
+            lam = QE.lambda_sonine(bi, bj, mji, a)
+            for p in range(n):
+                rhs[i * n + p] -= mp(dens) * mp(x[j]) * sig**3 * mp(chi[i][j]) * lam[p] / mp(gamma[i])
+        z = mp(zeta)
+        for p in range(n):
+            M[i * n + p, i * n + p] += (2 * z - z * mp(kappa) / 2) * norms[p]
+            for q in range(n):
+                M[i * n + p, i * n + q] += z / 2 * dil[p * Nn + q]
+    return M, rhs
+
+
+@pytest.mark.parametrize("n", [3, 6])
+def test_dense_order_n_system_against_50_digits(n):
+    """End to end at one dense inelastic binary point: the float system's eta^k_i against the same system built
+    and solved at 50 digits (the homogeneous state is a common input)."""
+    mpmath.mp.dps = 50
+    mix = gv.Mixture(mass_ratio=4.0, size_ratio=1.3, x1=0.4, phi=0.25, alpha=0.7)
+    m, x, d, chi, alpha, phi = GS._flat(mix)
+    st = gv.homogeneous_state(mix)
+    gamma, c = st.gamma.reshape(1, 2), st.c.reshape(1, 2)
+    zeta = np.reshape(st.zeta, (1,)) * GS._nu_ref(m, d, mix.reference)
+    dens = GS._density(x, d, phi)
+    Mf, rf = GS.sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, np.ones(1), n, True, dens)
+    Xf = np.linalg.solve(Mf[0], rf[0])
+    Mq, rq = _mp_system(m[0], x[0], d[0], chi[0], alpha[0], gamma[0], c[0], zeta[0], 1.0, n, dens[0])
+    Xq = mpmath.lu_solve(Mq, rq)
+    for i in range(2):  # X_{i,0} (eta^k_i): measured 3e-16 (n = 3), 6e-14 (n = 6: the tau^pq renderings)
+        assert Xf[i * n] == pytest.approx(float(Xq[i * n]), rel=1e-11)
+    # the matrices themselves, relative to each row's diagonal: measured 1e-15 (n = 3), 4e-12 (n = 6)
+    for r in range(2 * n):
+        assert max(abs(Mf[0][r, k] - float(Mq[r, k])) for k in range(2 * n)) < 1e-10 * abs(float(Mq[r, r]))
