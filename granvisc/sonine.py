@@ -217,6 +217,22 @@ def _moments(b_i, b_j, mu_ji, alpha, K):
     return W[:, cols]
 
 
+def _safe_solve(A, r):
+    """Stacked solves A x = r; NaN where a matrix is not finite or singular (instead of LinAlgError)."""
+    x = np.full(r.shape, np.nan)
+    fine = np.all(np.isfinite(A), axis=(-2, -1)) & np.all(np.isfinite(r), axis=-1)
+    if np.any(fine):
+        try:
+            x[fine] = np.linalg.solve(A[fine], r[fine][..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            for p in np.flatnonzero(fine):
+                try:
+                    x[p] = np.linalg.solve(A[p], r[p])
+                except np.linalg.LinAlgError:
+                    pass
+    return x
+
+
 def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
 
@@ -263,7 +279,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
             A[:, i, kk] = Ll[:, i, k - 1] + k * Mm[k, 0] * Zl[:, i]
             A[:, i, kk, i, :] += k * Z0[:, i, None] * Mm[k, 2:K + 1][None, :]
             r[:, i, kk] = -(L0[:, i, k - 1] + k * Z0[:, i] * Mm[k, 0])
-    a = np.linalg.solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk, 1))[..., 0].reshape(P, s, nk)
+    a = _safe_solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk)).reshape(P, s, nk)
     zeta = Z0 + np.einsum("pilm,plm->pi", Zl, a)
     if linear:
         return gamma, a, zeta
@@ -295,9 +311,9 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
             d = np.zeros(s * nk)
             d[c] = h
             J[:, :, c] = (residual(a + d.reshape(s, nk))[0] - residual(a - d.reshape(s, nk))[0]) / (2 * h)
-        step = np.linalg.solve(J, -R[..., None])[..., 0].reshape(P, s, nk)
+        step = _safe_solve(J, -R).reshape(P, s, nk)
         a = a + step
-        if np.all(np.abs(step) <= 1e-15 + 1e-13 * np.abs(a)):
+        if np.all(~np.isfinite(step) | (np.abs(step) <= 1e-15 + 1e-13 * np.abs(a))):
             break
     _, zeta = residual(a)
     return gamma, a, zeta
@@ -325,10 +341,8 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
             lt[:, k] += h
             _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear)
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
-        fine = np.all(np.isfinite(J), axis=(1, 2)) & (np.abs(np.linalg.det(np.where(np.isfinite(J), J, 1.0))) > 0)
-        step = np.zeros((P, s - 1))
-        if np.any(fine):
-            step[fine] = np.linalg.solve(J[fine], -F[fine][..., None])[..., 0]
+        step = _safe_solve(J, -F)
+        fine = np.all(np.isfinite(step), axis=1)
         step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
         logt[:, :-1] += np.where(converged[:, None], 0.0, step)
         converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
