@@ -10,7 +10,8 @@ generalizes (46):
 
 .. math::
     \\sum_q\\Big[\\sum_j n_j\\sigma_{ij}^2\\chi_{ij}T^{(1)}_{ij,pq} + D_{pq}\\Big]X_{i,q}
-    + \\sum_{j\\ne i}\\sum_q n_j\\sigma_{ij}^2\\chi_{ij}T^{(2)}_{ij,pq}X_{j,q} = \\frac{\\delta_{p0}}{T_i},
+    + \\sum_{j\\ne i}\\sum_q n_j\\sigma_{ij}^2\\chi_{ij}T^{(2)}_{ij,pq}X_{j,q} = \\frac{\\delta_{p0}}{T_i}
+    - \\sum_j\\tilde\\Lambda^p_{ij},
     \\qquad D_{pq} = (2\\zeta^{(0)}-\\tfrac12\\xi^{(0)})N_p\\delta_{pq} + \\tfrac12\\zeta^{(0)}\\langle p|V\\cdot\\partial_V|q\\rangle,
 
 with :math:`\\eta^k_i = n_iT_i^2X_{i,0}` (orthogonality).  The pair cores T^(1), T^(2), the norms
@@ -438,9 +439,15 @@ def _solve(mixture, n, thermostat, K, st):
     if np.any(ok):
         Mx, rhs = sonine_matrix(m[ok], x[ok], d[ok], chi[ok], alpha[ok], gamma[ok], c[ok], zeta[ok], kappa[ok], n,
                                 K >= 2, dens[ok])
-        cond = np.linalg.cond(Mx)
-        sing = ~(cond < 1e14)
-        Mx[sing] = np.eye(s * n)  # solved apart; flagged below
+        # rows equilibrated (species with very different collision frequencies), then a singular/non-finite
+        # system is flagged instead of raising
+        fin = np.all(np.isfinite(Mx), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1)
+        Mx[~fin], rhs[~fin] = np.eye(s * n), 0.0
+        scale = np.max(np.abs(Mx), axis=2, keepdims=True)
+        scale[scale == 0] = 1.0
+        Mx, rhs = Mx / scale, rhs / scale[..., 0]
+        sing = ~fin | ~(np.linalg.cond(Mx) < 1e14)
+        Mx[sing] = np.eye(s * n)
         X = np.linalg.solve(Mx, rhs[..., None])[..., 0].reshape(-1, s, n)
         e = x[ok] * gamma[ok] ** 2 * X[:, :, 0] * nu_ref[ok, None]
         e[sing] = np.nan
