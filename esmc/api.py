@@ -749,7 +749,7 @@ def simulate(
         ``None`` in the result.  The dynamics, and so every measured number, is the
         same bit for bit whatever is measured.
     max_steps : int, optional
-        Most steps the run may plan, ``duration / h`` (default :data:`MAX_STEPS`, 1e7):
+        Most steps the run may plan, ``duration / h`` (default ``esmc.api.MAX_STEPS``, 1e7):
         a tiny ``h`` is refused with the valid range instead of running for days.
 
     Returns
