@@ -500,7 +500,8 @@ def test_plateau_estimator_is_the_window_mean_of_minus_pxy_over_a_star():
     time average over the window of -P*_xy/a*, recomputed here from the raw per-bin series
     (kinetic and collisional P*_xy, a*), bins starting after the burn-in.  Rounding only: 1e-12."""
     mix = granvisc.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.8)
-    burn = 2.0
+    burn = 2.02  # not on a bin edge (bins of 0.03 here), and past the middle of its bin: the bin that
+    # straddles it must be left out, whichever way a window rule rounds
     r = _sim(mix, particles=1000, replicas=3, shear=0.1, duration=12.0, burn_in=burn)
     ts = r.series
     width = ts["s"][1] - ts["s"][0]

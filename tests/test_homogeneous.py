@@ -124,11 +124,12 @@ def test_nonuniform_alpha_homogeneous_state_against_the_cubature(k):
     p = NONUNIFORM[k]
     A = np.array(p["a"])
     mix = gv.Mixture(masses=p["m"], diameters=p["d"], fractions=p["x"], phi=p["phi"], alpha_ij=A)
-    r = gv.homogeneous_state(mix)
-    ref = C.solve_binary(p["m"], p["d"], p["x"], p["phi"], A)
-    np.testing.assert_allclose(r.gamma, ref["gamma"], rtol=IND)
-    np.testing.assert_allclose(r.c, ref["c"], rtol=IND, atol=1e-14)
-    assert float(r.zeta) == pytest.approx(ref["zeta"], rel=IND)
+    for cumulants in (True, False):  # the Maxwellian (c = 0) branch has its own pair calls
+        r = gv.homogeneous_state(mix, cumulants=cumulants)
+        ref = C.solve_binary(p["m"], p["d"], p["x"], p["phi"], A, cumulants=cumulants)
+        np.testing.assert_allclose(r.gamma, ref["gamma"], rtol=IND)
+        np.testing.assert_allclose(r.c, ref["c"], rtol=IND, atol=1e-14)
+        assert float(r.zeta) == pytest.approx(ref["zeta"], rel=IND)
 
 
 def test_fig5_point_gammas_quoted_in_the_esmc_tests():

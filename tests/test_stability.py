@@ -73,13 +73,13 @@ def test_binary_agrees_with_50_digits(alpha, mr, sr, x1, phi, thermostat, cumula
 @settings(max_examples=25)  # each example is a 50-digit Newton solve (~0.1 s)
 @given(mr=st.floats(-2, 2).map(lambda e: 10**e), sr=st.floats(-0.7, 0.7).map(lambda e: 10**e),
        x1=st.floats(0.01, 0.99), phi=phis, a=st.lists(st.floats(0.1, 1.0), min_size=3, max_size=3),
-       thermostat=st.sampled_from(["driven", "free"]))
-def test_binary_nonuniform_alpha_agrees_with_50_digits(mr, sr, x1, phi, a, thermostat):
+       thermostat=st.sampled_from(["driven", "free"]), cumulants=st.booleans())
+def test_binary_nonuniform_alpha_agrees_with_50_digits(mr, sr, x1, phi, a, thermostat, cumulants):
     """A full symmetric alpha_ij (alpha_11, alpha_22, alpha_12 drawn independently): the cross pair must
     use alpha_12 and the self pairs their own (a scalar alpha cannot tell them apart)."""
     A = np.array([[a[0], a[2]], [a[2], a[1]]])
     mix = _quiet_mixture(masses=[mr, 1.0], diameters=[sr, 1.0], fractions=[x1, 1 - x1], phi=phi, alpha_ij=A)
-    r = gv.shear_viscosity(mix, thermostat, on_failure="nan", engine="python")
+    r = gv.shear_viscosity(mix, thermostat, cumulants, on_failure="nan", engine="python")
     assume(bool(r.ok))
     _assert_matches_reference(mix, r)
 
