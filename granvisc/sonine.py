@@ -54,9 +54,9 @@ from ._generated import pairs as _P
 from ._generated import sonine as _S
 from ._generated import sonine_enskog as _E
 from .mixture import Mixture
-from .viscosity import THERMOSTATS, Result, homogeneous_state, shear_viscosity
+from .viscosity import SONINE_RTOL, THERMOSTATS, Result, _check_state_mixture, check_sonine, homogeneous_state, shear_viscosity
 
-__all__ = ["NMAX", "KMAX", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
+__all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
            "shear_viscosity_sonine"]
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
@@ -82,10 +82,33 @@ def _self_block(b, alpha, n):
     return np.moveaxis(t.reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
 
 
+def _numpy_pairs():
+    """granvisc._generated.pairs with NumPy's sqrt: the same generated expressions, vectorized over points.
+
+    The generated module is scalar code (``from math import pi, sqrt``, straight-line arithmetic);
+    executed with NumPy's ``sqrt`` it evaluates every point of an array at once, with the same
+    operations in the same order (so the same numbers, to rounding of the ufunc vs. libm sqrt).
+    """
+    import inspect
+    import types
+
+    src = inspect.getsource(_P)
+    head = "from math import pi, sqrt"
+    if src.count(head) != 1:  # pragma: no cover - the generated header changed
+        raise RuntimeError("granvisc._generated.pairs: unexpected imports; cannot vectorize it")
+    mod = types.ModuleType("granvisc._generated._pairs_numpy")
+    exec(compile(src.replace(head, "from numpy import pi, sqrt"), _P.__file__, "exec"), mod.__dict__)
+    return mod
+
+
+_PV = _numpy_pairs()
+
+
 def _c_terms(fn, b_i, b_j, mu_ji, alpha):
-    """(value, c_i, c_j) of a first-Sonine pair term (granvisc._generated.pairs: scalar math), per point."""
+    """(value, c_i, c_j) of a first-Sonine pair term, shape (3, P) (``fn`` of the vectorized pairs module)."""
     b_j, mu_ji = np.broadcast_to(b_j, b_i.shape), np.broadcast_to(mu_ji, b_i.shape)
-    return np.array([fn(float(p), float(q), float(u), float(a)) for p, q, u, a in zip(b_i, b_j, mu_ji, alpha)]).T
+    f = getattr(_PV, fn.__name__)
+    return np.array(np.broadcast_arrays(*f(b_i, b_j, mu_ji, alpha)), dtype=float)
 
 
 def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True, dens=None):
@@ -402,27 +425,142 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
 
 
 def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
-    """A SonineState of order K: computed, or converted from / checked against the one given."""
+    """A SonineState of order K: computed, or converted from / checked against the one given.
+
+    A state of another mixture (masses, fractions, diameters, alpha_ij, phi, chi) is a
+    ``ValueError``, as in :func:`granvisc.shear_viscosity`.
+    """
     if state is None:
         return homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
     if isinstance(state, SonineState):
         if state.K != K:
             raise ValueError(f"state has K = {state.K}; this call has cumulants of order K = {K}")
+        _check_state_mixture(state, mixture)
         return state
     if isinstance(state, Result):
-        if K > 2 or state.cumulants != (K == 2):
-            raise ValueError(f"state was computed with cumulants={state.cumulants}; this call needs K = {K} "
-                             "(pass a SonineState from homogeneous_state_sonine)")
+        want = K if K > 2 else (K == 2)
+        got = state.cumulants
+        if isinstance(got, (bool, np.bool_)) != isinstance(want, bool) or got != want:
+            raise ValueError(f"state was computed with cumulants={state.cumulants!r}; this call has cumulants of "
+                             f"order K = {K} (pass homogeneous_state(mixture, cumulants={want!r}))")
+        _check_state_mixture(state, mixture)
         s = mixture.s
-        a = np.asarray(state.c)[..., None] / 2.0 if K == 2 else np.zeros(mixture.shape + (s, 0))
+        if K >= 2:  # a Result carries c_i = 2 a_{i,2} only; a_{i,3..K} enter the viscosity only through gamma, zeta
+            a = np.full(mixture.shape + (s, K - 1), np.nan)
+            a[..., 0] = np.asarray(state.c) / 2.0
+        else:
+            a = np.zeros(mixture.shape + (s, 0))
         return SonineState(gamma=state.gamma, a=a, c=np.asarray(state.c), zeta=state.zeta, status=state.status,
                            K=K, mixture=state.mixture)
     raise TypeError(f"state must be a granvisc Result or a SonineState; got {type(state).__name__}")
 
 
+def homogeneous_result(mixture: Mixture, K: int, *, engine: str = "auto", on_failure: str = "raise") -> Result:
+    """:func:`homogeneous_state_sonine` packaged as a :class:`granvisc.Result` (``cumulants=K``; viscosities NaN).
+
+    What :func:`granvisc.homogeneous_state` returns for an integer ``cumulants`` K >= 3.
+    """
+    st = homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
+    nan = np.full(np.shape(st.status), np.nan)
+    return Result(eta=nan, eta_kinetic=nan, eta_kinetic_species=np.full(np.shape(st.gamma), np.nan),
+                  eta_collisional=nan, gamma=st.gamma, c=st.c, zeta=st.zeta, pressure=nan, status=st.status,
+                  thermostat="driven", cumulants=int(K), mixture=mixture, sonine=None, truncation_error=None)
+
+
 # ------------------------------------------------------------------ the order-N solve, dense
-def _solve(mixture, n, thermostat, K, st):
-    """The order-n system at every point: dict of reduced outputs, shape (P, ...)."""
+#: points per block of the order-N solve (bounds the memory: ~1.2 kB per binary point at N = 6)
+BLOCK = 16384
+
+
+def _transfer_terms(m, x, d, chi, alpha, gamma, c, dens):
+    """The N-independent parts of (50) and (36), vectorized over points.
+
+    Returns (kco, bulk, p_star): :math:`\eta^c = n\sum_i kco_i\eta^k_i + n^2\,bulk\,\nu_{ref}` with
+    :math:`kco_i = \sum_j\chi_{ij}\sigma_{ij}^3(1+\alpha_{ij})[x_jk_i + \ldots]` over all ordered pairs
+    (``collisional_viscosity_pair``'s docstring); only X_{i,0} enters at any order.  Zero where n = 0.
+    """
+    P, s = m.shape
+    b = m / (2.0 * gamma)
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    kco = np.zeros((P, s))
+    bulk = np.zeros(P)
+    p_c = np.zeros(P)
+    dense = dens > 0
+    for i in range(s):
+        for j in range(s):
+            mu_ji = m[:, j] / (m[:, i] + m[:, j])
+            a = alpha[:, i, j]
+            ki, kj, k0, kci, kcj = np.broadcast_arrays(*_PV.collisional_viscosity_pair(b[:, i], b[:, j], mu_ji, a))
+            pre = chi[:, i, j] * sig[:, i, j] ** 3 * (1.0 + a)
+            kco[:, i] += pre * x[:, j] * ki
+            kco[:, j] += pre * x[:, i] * kj
+            bulk += pre * m[:, i] * mu_ji * sig[:, i, j] * x[:, i] * x[:, j] * (k0 + kci * c[:, i] + kcj * c[:, j])
+            pp = np.broadcast_to(_PV.pressure_pair(b[:, i], b[:, j], mu_ji, a), (P,))
+            p_c += dens * pre * m[:, i] * mu_ji * x[:, i] * x[:, j] * pp
+    kco = np.where(dense[:, None], kco, 0.0)
+    bulk = np.where(dense, bulk, 0.0)
+    return kco, bulk, 1.0 + np.where(dense, p_c, 0.0)
+
+
+def _transfer(m, x, d, chi, alpha, gamma, c, dens, etai, nu_ref):
+    """(eta_c*, p*) of (50), (36) at every point, for the species' kinetic viscosities ``etai``."""
+    kco, bulk, p_star = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens)
+    return dens * np.sum(kco * etai, axis=1) + dens**2 * bulk * nu_ref, p_star
+
+
+class _System:
+    """The order-NMAX system of a block of points, assembled once; any order n <= nmax is its leading block.
+
+    The pair cores tau^pq do not depend on the order, so the order-n matrix (p, q < n) is the
+    top-left n x n corner of every (i, j) block of the order-nmax one, and the right-hand side
+    its first n rows: ``sonine="auto"`` assembles once and solves order after order.
+    """
+
+    def __init__(self, m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, nmax, cumulants, level):
+        P, s = m.shape
+        self.s, self.nmax, self.x, self.gamma, self.nu_ref, self.dens = s, nmax, x, gamma, nu_ref, dens
+        M, r = sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, nmax, cumulants, dens)
+        self.M = M.reshape(P, s, nmax, s, nmax)
+        self.r = r.reshape(P, s, nmax)
+        self.transfer = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens) if level >= 2 else None
+
+    def solve(self, n, rows=None):
+        """(eta_k_i (R, s), eta_c (R,) or None, singular (R,)) at order n for the points ``rows`` (default all)."""
+        s = self.s
+        sel = slice(None) if rows is None else rows
+        A = self.M[sel][:, :, :n, :, :n].reshape(-1, s * n, s * n)
+        b = self.r[sel][:, :, :n].reshape(-1, s * n)
+        R = A.shape[0]
+        # rows equilibrated (species with very different collision frequencies); a non-finite or
+        # singular system is flagged (NaN), never raised
+        fin = np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(b), axis=1)
+        scale = np.max(np.abs(A), axis=2, keepdims=True)
+        scale[~(scale > 0) | ~fin[:, None, None]] = 1.0
+        A, b = A / scale, b / scale[..., 0]
+        A[~fin], b[~fin] = np.eye(s * n), 0.0
+        X = np.full((R, s * n), np.nan)
+        try:
+            X[:] = np.linalg.solve(A, b[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            for p in range(R):
+                try:
+                    X[p] = np.linalg.solve(A[p], b[p])
+                except np.linalg.LinAlgError:
+                    pass
+        X0 = X.reshape(R, s, n)[:, :, 0]
+        sing = ~fin | ~np.all(np.isfinite(X), axis=1)
+        x, g, nu = self.x[sel], self.gamma[sel], self.nu_ref[sel]
+        e = x * g**2 * X0 * nu[:, None]
+        e[sing] = np.nan
+        ec = None
+        if self.transfer is not None:
+            kco, bulk, _ = self.transfer
+            dens = self.dens[sel]
+            ec = dens * np.sum(kco[sel] * e, axis=1) + dens**2 * bulk[sel] * nu
+        return e, ec, sing
+
+
+def _inputs(mixture, thermostat, K, st):
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     gamma = np.reshape(st.gamma, (P, s)).astype(float)
@@ -432,65 +570,82 @@ def _solve(mixture, n, thermostat, K, st):
     kappa = np.full(P, THERMOSTATS[thermostat])
     dens = _density(x, d, phi)
     ok = np.all(np.isfinite(gamma), axis=1) & np.isfinite(zeta)
+    return m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok
+
+
+def _solve(mixture, n, thermostat, K, st):
+    """The order-n system at every point: dict of reduced outputs, shape (P, ...)."""
+    out = _solve_orders(mixture, thermostat, K, st, n, None, level=2)
+    return dict(eta_k=out["eta_k"], etai=out["etai"], eta_c=out["eta_c"], pressure=out["pressure"],
+                singular=out["singular"])
+
+
+def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2):
+    """Order ``sonine`` (int) or the adaptive order (``"auto"``, tolerance ``rtol``) at every point.
+
+    Returns a dict of (P, ...) arrays: ``eta_k``, ``etai``, ``eta_c`` (NaN at level 1), ``pressure``,
+    ``singular``, ``order`` (the order used), ``error`` (relative change from the order before, NaN
+    at order 1 or where not finite) and ``unconverged`` (auto: no change below ``rtol`` up to NMAX).
+    The convergence is judged on eta* (level 2) or eta_k* (level 1).  In auto, a point is solved
+    again at the next order only while it has not converged.
+    """
+    m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok = _inputs(mixture, thermostat, K, st)
+    P, s = m.shape
+    auto = sonine == "auto"
+    nmax = NMAX if auto else int(sonine)
     etai = np.full((P, s), np.nan)
     eta_c = np.full(P, np.nan)
     p_star = np.full(P, np.nan)
     singular = np.zeros(P, dtype=bool)
-    if np.any(ok):
-        Mx, rhs = sonine_matrix(m[ok], x[ok], d[ok], chi[ok], alpha[ok], gamma[ok], c[ok], zeta[ok], kappa[ok], n,
-                                K >= 2, dens[ok])
-        # rows equilibrated (species with very different collision frequencies), then a singular/non-finite
-        # system is flagged instead of raising
-        fin = np.all(np.isfinite(Mx), axis=(1, 2)) & np.all(np.isfinite(rhs), axis=1)
-        Mx[~fin], rhs[~fin] = np.eye(s * n), 0.0
-        scale = np.max(np.abs(Mx), axis=2, keepdims=True)
-        scale[scale == 0] = 1.0
-        Mx, rhs = Mx / scale, rhs / scale[..., 0]
-        sing = ~fin | ~(np.linalg.cond(Mx) < 1e14)
-        Mx[sing] = np.eye(s * n)
-        X = np.linalg.solve(Mx, rhs[..., None])[..., 0].reshape(-1, s, n)
-        e = x[ok] * gamma[ok] ** 2 * X[:, :, 0] * nu_ref[ok, None]
-        e[sing] = np.nan
-        etai[ok] = e
-        singular[np.flatnonzero(ok)[sing]] = True
-        ec, pc = _transfer(m[ok], x[ok], d[ok], chi[ok], alpha[ok], gamma[ok], c[ok], dens[ok], e, nu_ref[ok])
-        eta_c[ok] = ec
-        p_star[ok] = pc
-    eta_k = etai.sum(axis=1)
-    return dict(eta_k=eta_k, etai=etai, eta_c=eta_c, pressure=p_star, singular=singular)
+    order = np.full(P, nmax if not auto else 1, dtype=np.int64)
+    error = np.full(P, np.nan)
+    unconverged = np.zeros(P, dtype=bool)
+    idx = np.flatnonzero(ok)
+    for lo in range(0, idx.size, BLOCK):
+        blk = idx[lo:lo + BLOCK]
+        sysm = _System(m[blk], x[blk], d[blk], chi[blk], alpha[blk], gamma[blk], c[blk], zeta[blk], kappa[blk],
+                       dens[blk], nu_ref[blk], nmax, K >= 2, level)
+        if sysm.transfer is not None:
+            p_star[blk] = sysm.transfer[2]
 
+        def value(e, ec):
+            return np.sum(e, axis=1) + (ec if ec is not None else 0.0)
 
-def _transfer(m, x, d, chi, alpha, gamma, c, dens, etai, nu_ref):
-    """(eta_c*, p*) of (50), (36) at every point (pair terms per point: granvisc._generated.pairs is scalar code).
-
-    :math:`\\eta^c = \\sum_{ij}\\chi_{ij}\\sigma_{ij}^3(1+\\alpha_{ij})[n_jk_i\\eta^k_i + n_ik_j\\eta^k_j
-    + m_i\\mu_{ji}\\sigma_{ij}n_in_j(\\mathrm{bulk}_0 + \\mathrm{bulk}_ic_i + \\mathrm{bulk}_jc_j)]` over all
-    ordered pairs (``collisional_viscosity_pair``'s docstring); only X_{i,0} enters at any order.
-    """
-    P, s = m.shape
-    b = m / (2.0 * gamma)
-    sig = 0.5 * (d[:, :, None] + d[:, None, :])
-    eta_c = np.zeros(P)
-    p_c = np.zeros(P)
-    for p in range(P):
-        if dens[p] == 0.0:
+        if not auto:
+            e, ec, sing = sysm.solve(nmax)
+            etai[blk], singular[blk] = e, sing
+            if ec is not None:
+                eta_c[blk] = ec
+            if nmax >= 2:
+                e1, ec1, _ = sysm.solve(nmax - 1)
+                v, v1 = value(e, ec), value(e1, ec1)
+                error[blk] = np.abs(v - v1) / np.abs(v)
             continue
-        kco = np.zeros(s)
-        bulk = 0.0
-        for i in range(s):
-            for j in range(s):
-                mu_ji = m[p, j] / (m[p, i] + m[p, j])
-                a = alpha[p, i, j]
-                ki, kj, k0, kci, kcj = _P.collisional_viscosity_pair(float(b[p, i]), float(b[p, j]), float(mu_ji),
-                                                                     float(a))
-                pre = chi[p, i, j] * sig[p, i, j] ** 3 * (1.0 + a)
-                kco[i] += pre * x[p, j] * ki
-                kco[j] += pre * x[p, i] * kj
-                bulk += pre * m[p, i] * mu_ji * sig[p, i, j] * x[p, i] * x[p, j] * (k0 + kci * c[p, i] + kcj * c[p, j])
-                pp = _P.pressure_pair(float(b[p, i]), float(b[p, j]), float(mu_ji), float(a))
-                p_c[p] += dens[p] * pre * m[p, i] * mu_ji * x[p, i] * x[p, j] * pp
-        eta_c[p] = dens[p] * np.dot(kco, etai[p]) + dens[p] ** 2 * bulk * nu_ref[p]
-    return eta_c, 1.0 + p_c
+        e, ec, sing = sysm.solve(1)
+        etai[blk], singular[blk] = e, sing
+        if ec is not None:
+            eta_c[blk] = ec
+        prev = value(e, ec)
+        active = np.isfinite(prev)
+        for n in range(2, NMAX + 1):
+            rows = np.flatnonzero(active)
+            if rows.size == 0:
+                break
+            e, ec, sing = sysm.solve(n, rows)
+            v = value(e, ec)
+            where = blk[rows]
+            etai[where], singular[where], order[where] = e, singular[where] | sing, n
+            if ec is not None:
+                eta_c[where] = ec
+            with np.errstate(invalid="ignore", divide="ignore"):
+                err = np.abs(v - prev[rows]) / np.abs(v)
+            error[where] = err
+            prev[rows] = v
+            active[rows[(err <= rtol) | ~np.isfinite(v)]] = False
+        unconverged[blk[active]] = True
+    error[~np.isfinite(error)] = np.nan
+    return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=eta_c, pressure=p_star, singular=singular, order=order,
+                error=error, unconverged=unconverged)
 
 
 def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str = "driven", cumulants=True,
@@ -499,9 +654,10 @@ def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str 
 
     Returns
     -------
-    (eta_k, eta_k_species, state): reduced :math:`\\eta_k^*` of shape ``mixture.shape``, the species
-    shares (..., s), and the homogeneous state used (a :class:`granvisc.Result` for a bool
-    ``cumulants`` computed here, else a :class:`SonineState`).
+    (eta_k, eta_k_species, state): reduced :math:`\eta_k^*` [-] of shape ``mixture.shape``, the species
+    shares (..., s) [-], and the homogeneous state used (a :class:`granvisc.Result` for a bool
+    ``cumulants`` computed here, else a :class:`SonineState`).  See :func:`granvisc.kinetic_viscosity`
+    for the packaged form (``sonine="auto"`` too).
     """
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
@@ -512,83 +668,89 @@ def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str 
     if state is None and K <= 2:
         state = homogeneous_state(mixture, cumulants=K == 2, on_failure="nan")
     st = _state_for(mixture, K, state, on_failure="nan")
-    out = _solve(mixture, n, thermostat, K, st)
+    out = _solve_orders(mixture, thermostat, K, st, n, None, level=1)
     s = mixture.s
     return out["eta_k"].reshape(mixture.shape), out["etai"].reshape(mixture.shape + (s,)), state if state is not None else st
 
 
 def _check_order(sonine):
-    if isinstance(sonine, bool) or not isinstance(sonine, (int, np.integer)) or not 1 <= int(sonine) <= NMAX:
+    if isinstance(sonine, (bool, np.bool_)) or not isinstance(sonine, (int, np.integer)) or not 1 <= int(sonine) <= NMAX:
         raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
     return int(sonine)
 
 
 def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven", cumulants=True, *,
-                           rtol: float = 1e-6, engine: str = "auto", on_failure: str = "raise",
-                           state=None) -> Result:
+                           rtol: float = SONINE_RTOL, engine: str = "auto", on_failure: str = "raise",
+                           state=None, level: int = 2) -> Result:
     """:func:`granvisc.shear_viscosity` at Sonine order ``sonine`` (1 with a bool ``cumulants`` = today's result, bit for bit).
 
     Parameters
     ----------
     sonine : int or "auto"
-        1 with ``cumulants`` False/True delegates to :func:`granvisc.shear_viscosity` (identical
-        result).  2..NMAX: the order-N system of this module (dilute and dense).  ``"auto"``: raise
-        the order until successive eta differ by at most ``rtol`` (relative) at every point, up to
-        NMAX (points that have not converged by then get the ``NO_CONVERGENCE`` status bit).
+        1 with ``cumulants`` False/True (or 0, 1, 2) delegates to :func:`granvisc.shear_viscosity`
+        (identical result).  2..NMAX: the order-N system of this module (dilute and dense).
+        ``"auto"``: at every point the smallest order n >= 2 whose eta* differs from the order
+        n - 1 by at most ``rtol`` (relative); where no order up to NMAX does, the NMAX value with the
+        soft status bit :data:`granvisc.status.SONINE_UNCONVERGED`.
     cumulants : bool or int
         False: Maxwellian f^(0); True (= 2): a_2 only, the library's state; K in 3..KMAX: the
         homogeneous state with a_2..a_K (:func:`homogeneous_state_sonine`; see the module
         docstring for what enters the viscosity).
     rtol : float
-        Convergence tolerance of ``sonine="auto"``.
+        Relative tolerance of ``sonine="auto"``, in (0, 1) (default :data:`SONINE_RTOL` = 1e-4).
     state : Result or SonineState, optional
-        A homogeneous state computed before (Result for bool ``cumulants``).
+        A homogeneous state computed before for this mixture and ``cumulants``.
+    level : {1, 2}
+        2: eta*, eta_k*, eta_c*, p* (:func:`granvisc.shear_viscosity`); 1: the kinetic part only
+        (:func:`granvisc.kinetic_viscosity`; eta*, eta_c*, p* NaN; auto judged on eta_k*).
 
     Returns
     -------
     Result
-        As :func:`granvisc.shear_viscosity` (``c`` = 2 a_{i,2}).
+        As :func:`granvisc.shear_viscosity` (``c`` = 2 a_{i,2}), with ``sonine`` the order used per
+        point and ``truncation_error`` :math:`|\eta_N-\eta_{N-1}|/|\eta_N|` (None at a fixed N = 1).
     """
+    sonine, rtol = check_sonine(sonine, rtol)
     K = _order_of(cumulants)
     if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
         raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
-    if sonine != "auto":
-        _check_order(sonine)
-    if sonine != "auto" and int(sonine) == 1 and K <= 2 and not isinstance(state, SonineState):
-        return shear_viscosity(mixture, thermostat, K == 2, engine=engine, on_failure=on_failure, state=state)
+    if level not in (1, 2):
+        raise ValueError(f"level must be 1 (kinetic) or 2 (full); got {level!r}")
+    if sonine == 1 and K <= 2 and not isinstance(state, SonineState):
+        from .viscosity import kinetic_viscosity
+        fn = shear_viscosity if level == 2 else kinetic_viscosity
+        return fn(mixture, thermostat, K == 2, engine=engine, on_failure=on_failure, state=state)
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
-    if thermostat not in THERMOSTATS:
+    if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
     st = _state_for(mixture, K, state, engine=engine, on_failure=on_failure)
     status = np.array(np.reshape(st.status, (mixture.size,)), copy=True)
-    if sonine == "auto":
-        prev = _solve(mixture, 1, thermostat, K, st)
-        done = np.zeros(mixture.size, dtype=bool)
-        for n in range(2, NMAX + 1):
-            out = _solve(mixture, n, thermostat, K, st)
-            eta_p, eta = prev["eta_k"] + np.nan_to_num(prev["eta_c"]), out["eta_k"] + np.nan_to_num(out["eta_c"])
-            done = np.abs(eta - eta_p) <= rtol * np.abs(eta)
-            prev = out
-            if np.all(done | ~np.isfinite(eta)):
-                break
-        eta = out["eta_k"] + np.nan_to_num(out["eta_c"])
-        status = np.where(done | ~np.isfinite(eta), status, status | _st.NO_CONVERGENCE)
+    out = _solve_orders(mixture, thermostat, K, st, sonine, rtol, level)
+    status = np.where(out["unconverged"], status | _st.SONINE_UNCONVERGED, status)
+    eta_k = out["eta_k"]
+    if level == 2:
+        eta_c = np.where(_density(*_flat(mixture)[1:3], _flat(mixture)[5]) > 0, out["eta_c"], 0.0)
+        eta = eta_k + eta_c
     else:
-        out = _solve(mixture, int(sonine), thermostat, K, st)
-    eta_k, eta_c = out["eta_k"], np.where(_density(*_flat(mixture)[1:3], _flat(mixture)[5]) > 0, out["eta_c"], 0.0)
-    eta = eta_k + eta_c
+        eta_c = eta = np.full(eta_k.shape, np.nan)
     status = np.where(out["singular"], status | _st.SINGULAR, status)
     status = np.where(np.isfinite(eta_k) & ~(eta_k > 0), status | _st.NEGATIVE_ETA_K, status)
     status = np.where(np.isfinite(eta) & (eta_k > 0) & ~(eta > 0), status | _st.NEGATIVE_ETA, status)
     bad = _st.fatal(status)
     if np.any(bad) and on_failure == "raise":
-        raise _st.NoPhysicalSolution(f"{int(np.sum(bad))} point(s) without a physical solution at Sonine order "
-                                     f"{sonine!r}; pass on_failure='nan'")
+        p = int(np.flatnonzero(bad)[0])
+        where = mixture[np.unravel_index(p, mixture.shape)] if mixture.shape else mixture
+        raise _st.NoPhysicalSolution(f"{_st.describe(status[p])} at {where!r} (Sonine order {sonine!r}, "
+                                     f"cumulants={cumulants!r}); {int(np.sum(bad))} of {bad.size} point(s) "
+                                     "affected. Pass on_failure='nan' to get NaN there with a status flag.")
     shape, s = mixture.shape, mixture.s
     nanif = lambda v: np.where(bad, np.nan, v).reshape(shape)  # noqa: E731
+    err = None if sonine == 1 else nanif(out["error"])
+    pressure = out["pressure"].reshape(shape) if level == 2 else np.full(shape, np.nan)
     return Result(eta=nanif(eta), eta_kinetic=nanif(eta_k),
                   eta_kinetic_species=np.where(bad[:, None], np.nan, out["etai"]).reshape(shape + (s,)),
                   eta_collisional=nanif(eta_c), gamma=st.gamma, c=st.c, zeta=st.zeta,
-                  pressure=out["pressure"].reshape(shape), status=status.reshape(shape), thermostat=thermostat,
-                  cumulants=K >= 2, mixture=mixture)
+                  pressure=pressure, status=status.reshape(shape), thermostat=thermostat,
+                  cumulants=K if K > 2 else K == 2, mixture=mixture,
+                  sonine=out["order"].reshape(shape), truncation_error=err)

@@ -3,7 +3,9 @@
 Every result carries an integer ``status`` per parameter point: a bit set.
 ``0`` means the first-Sonine theory has a physical solution there and every
 output is a finite number.  The fatal bits mark points where it has none; the
-outputs there are NaN (or an error is raised, see ``on_failure``).
+outputs there are NaN (or an error is raised, see ``on_failure``).  The soft bits
+(:data:`LARGE_CUMULANT`, :data:`SONINE_UNCONVERGED`) keep the numbers and say that
+they are doubtful.
 """
 
 from __future__ import annotations
@@ -18,8 +20,12 @@ NOT_FINITE = 8  #: an output overflowed
 LARGE_CUMULANT = 16  #: some :math:`|c_i| > 0.5`, where the first-Sonine truncation is doubtful (soft flag)
 NO_CONVERGENCE = 32  #: the multi-species Newton iteration did not converge
 NEGATIVE_ETA = 64  #: the total shear viscosity is not positive (eta_c < -eta_k; only with :math:`|c_i| \gg 1`)
+#: ``sonine="auto"``: no order up to N_max changes eta by less than rtol; the N_max value is returned (soft flag:
+#: the Sonine series is at best asymptotic there, typically at strong dissipation)
+SONINE_UNCONVERGED = 128
 
-KNOWN = NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | LARGE_CUMULANT | NO_CONVERGENCE | NEGATIVE_ETA
+KNOWN = (NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | LARGE_CUMULANT | NO_CONVERGENCE | NEGATIVE_ETA
+         | SONINE_UNCONVERGED)
 FATAL = NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | NO_CONVERGENCE | NEGATIVE_ETA
 
 REASONS = {
@@ -30,6 +36,7 @@ REASONS = {
     LARGE_CUMULANT: "|c_i| > 0.5: the first-Sonine truncation is doubtful here",
     NO_CONVERGENCE: "the homogeneous-state Newton iteration did not converge",
     NEGATIVE_ETA: "the total shear viscosity is not positive: no physical first-Sonine solution",
+    SONINE_UNCONVERGED: "sonine='auto': not converged to rtol by the largest Sonine order (the N_max value is returned)",
 }
 
 

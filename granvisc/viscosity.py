@@ -7,10 +7,16 @@ viscosities solve the s x s system (46) with the collision integrals (47)-(49);
 the collisional transfer is (50) and the pressure (36).  All collision
 integrals are generated from the SymPy derivations (``granvisc/_generated``);
 this module only validates, dispatches and packages.
+
+Beyond the first Sonine approximation (``sonine=N`` or ``"auto"``, ``cumulants=K``) the
+calculation is :mod:`granvisc.sonine`'s (imported on first use); ``sonine=1`` with a bool
+``cumulants`` is the first-Sonine kernel, unchanged.
 """
 
 from __future__ import annotations
 
+import math
+import numbers
 import os
 from dataclasses import dataclass, field
 
@@ -21,12 +27,55 @@ from . import status as _st
 from .mixture import Mixture
 from .validate import strict_bool
 
-__all__ = ["shear_viscosity", "homogeneous_state", "kinetic_viscosity", "Result", "THERMOSTATS"]
+__all__ = ["shear_viscosity", "homogeneous_state", "kinetic_viscosity", "Result", "THERMOSTATS", "SONINE_RTOL",
+           "check_sonine"]
 
 #: thermostat name -> kappa = xi^(0)/zeta^(0) in (46)
 THERMOSTATS = {"driven": 1.0, "free": 0.0}
 
 _LEVEL = {"homogeneous": 0, "kinetic": 1, "full": 2}
+
+#: default relative tolerance of ``sonine="auto"`` (the one place it is set; granvisc.sonine, the CLI
+#: and the sweeps read it from here)
+SONINE_RTOL = 1e-4
+
+
+def check_sonine(sonine, rtol=SONINE_RTOL):
+    """Validate the Sonine order and the tolerance of ``sonine="auto"``; returns ``(sonine, rtol)``.
+
+    Parameters
+    ----------
+    sonine : int or "auto"
+        An integer in [1, NMAX] (``numpy`` integers too; not a bool, not a float such as 2.0),
+        or the string ``"auto"``.
+    rtol : float
+        A finite real number in (0, 1) (not a bool).
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter and its valid range.
+    """
+    from ._generated.sonine import NMAX
+
+    if isinstance(sonine, str):
+        if sonine != "auto":
+            raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
+    elif (isinstance(sonine, (bool, np.bool_)) or not isinstance(sonine, numbers.Integral)
+          or not 1 <= int(sonine) <= NMAX):
+        raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
+    else:
+        sonine = int(sonine)
+    if (isinstance(rtol, (bool, np.bool_)) or not isinstance(rtol, numbers.Real) or not math.isfinite(float(rtol))
+            or not 0.0 < float(rtol) < 1.0):
+        raise ValueError(f"rtol must be a number in (0, 1) (relative tolerance of sonine='auto'); got {rtol!r}")
+    return sonine, float(rtol)
+
+
+def _cumulant_order(cumulants) -> bool:
+    """True for an integer ``cumulants`` >= 2 (a_2..a_K: granvisc.sonine); bools, 0 and 1 are the kernel's."""
+    return (isinstance(cumulants, numbers.Integral) and not isinstance(cumulants, (bool, np.bool_))
+            and int(cumulants) >= 2)
 
 
 @dataclass
@@ -53,6 +102,20 @@ class Result:
         :math:`p^* = p/(nT)` [-] (36).
     status : ndarray of int
         Per-point flags (:mod:`granvisc.status`); 0 = physical solution.
+    thermostat : str
+        ``"driven"`` or ``"free"``.
+    cumulants : bool or int
+        As requested: a bool (False: c_i = 0; True: c_i of (43)), or the order K >= 3 of the
+        Sonine coefficients a_{i,2}..a_{i,K} of the homogeneous state.
+    sonine : ndarray of int or None
+        The Sonine order N of the viscosity at every point (1: the first Sonine approximation
+        (46); with ``sonine="auto"`` the order chosen per point).  None for
+        :func:`homogeneous_state` (no viscosity).
+    truncation_error : ndarray or None
+        Estimated relative truncation error of eta* [-]: :math:`|\eta^*_N-\eta^*_{N-1}|/|\eta^*_N|`
+        at the order N used (of eta_k* for :func:`kinetic_viscosity`); NaN where there is no
+        physical solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs
+        the N = 2 solve, so it is computed only on request (``sonine >= 2`` or ``"auto"``).
     """
 
     eta: np.ndarray
@@ -65,8 +128,10 @@ class Result:
     pressure: np.ndarray
     status: np.ndarray
     thermostat: str = "driven"
-    cumulants: bool = True
+    cumulants: bool | int = True
     mixture: Mixture | None = field(default=None, repr=False)
+    sonine: np.ndarray | None = None
+    truncation_error: np.ndarray | None = None
 
     @property
     def ok(self) -> np.ndarray:
@@ -93,7 +158,10 @@ class Result:
         d = {k: np.asarray(getattr(self, k)).tolist() for k in keys}
         d["status_text"] = np.asarray(self.reasons()).tolist()
         d["thermostat"] = self.thermostat
-        d["cumulants"] = self.cumulants
+        d["cumulants"] = self.cumulants if isinstance(self.cumulants, (bool, np.bool_)) else int(self.cumulants)
+        for k in ("sonine", "truncation_error"):
+            v = getattr(self, k)
+            d[k] = None if v is None else np.asarray(v).tolist()
         return d
 
 
@@ -194,9 +262,10 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
     return scal.reshape(shape + (5,)), gam.reshape(shape + (s,)), cc.reshape(shape + (s,)), etai.reshape(shape + (s,)), stat.reshape(shape)
 
 
-def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool = True, *, engine: str = "auto",
-                    on_failure: str = "raise", state: Result | None = None) -> Result:
-    """Navier-Stokes shear viscosity of the mixture, first Sonine approximation.
+def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool | int = True, *, sonine=1,
+                    rtol: float = SONINE_RTOL, engine: str = "auto", on_failure: str = "raise",
+                    state: Result | None = None) -> Result:
+    """Navier-Stokes shear viscosity of the mixture, first Sonine approximation (or order N).
 
     Parameters
     ----------
@@ -205,14 +274,29 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
     thermostat : {"driven", "free"}
         ``"driven"``: Gaussian thermostat :math:`\\xi^{(0)} = \\zeta^{(0)}` (the paper's
         simulated case); ``"free"``: free cooling, :math:`\\xi^{(0)}=0`.  Enters (46).
-    cumulants : bool
+    cumulants : bool or int
         Keep the fourth cumulants :math:`c_i` of (43) (default).  ``False`` sets
         :math:`c_i = 0` everywhere, as CFD codes such as MFIX do.  A bool (or 0/1);
-        anything else, strings included, is a ``ValueError``.
+        strings are a ``ValueError``.  An integer K in [2, 5]: the homogeneous state with the
+        Sonine coefficients :math:`a_{i,2}..a_{i,K}` (:func:`granvisc.sonine.homogeneous_state_sonine`;
+        K = 2 is ``True``; :math:`a_{i,3..K}` enter the viscosity through :math:`\\gamma_i` and
+        :math:`\\zeta^{(0)}`).
+    sonine : int or "auto"
+        Sonine order N of the first-order distribution (:mod:`granvisc.sonine`): 1 (default) is
+        the first Sonine approximation (46), this kernel, unchanged bit for bit; 2..NMAX (6) solves
+        the sN x sN system that generalizes (46) (dilute and dense; (50) with the order-N
+        :math:`\\eta^k_i`); ``"auto"``: at every point the smallest N >= 2 whose result changes
+        from N - 1 by at most ``rtol`` (relative), else the N = NMAX value with the soft status
+        bit :data:`granvisc.status.SONINE_UNCONVERGED`.  Anything else (other strings, bools,
+        floats, integers outside [1, 6]) is a ``ValueError``.
+    rtol : float
+        Relative tolerance of ``sonine="auto"``, in (0, 1); default
+        :data:`granvisc.viscosity.SONINE_RTOL` = 1e-4.
     engine : {"auto", "python", "numba"}
         ``"auto"``: by cost, points x s^3 (plain Python below 64 binary points, or one
         point of 8 species; Numba-compiled above).  Both engines run the same algorithm
-        and give the same status and, to rounding, the same numbers.
+        and give the same status and, to rounding, the same numbers.  (The first-Sonine
+        kernel and the homogeneous state; the order-N solve is NumPy.)
     on_failure : {"raise", "nan"}
         Where the theory has no physical solution (see :mod:`granvisc.status`):
         raise :class:`granvisc.status.NoPhysicalSolution`, or return NaN there
@@ -228,7 +312,8 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
     -------
     Result
         :math:`\\eta^*`, :math:`\\eta_k^*`, :math:`\\eta_c^*`, :math:`\\gamma_i`, :math:`c_i`,
-        :math:`\\zeta^*`, :math:`p^*` and the status, in the units (60)-(61).
+        :math:`\\zeta^*`, :math:`p^*` and the status, in the units (60)-(61); ``sonine`` (the
+        order used per point) and ``truncation_error`` (None at the default ``sonine=1``).
 
     Examples
     --------
@@ -237,35 +322,65 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
     >>> r = gv.shear_viscosity(mix)
     >>> bool(r.eta > r.eta_kinetic > 0)
     True
+    >>> r = gv.shear_viscosity(mix, sonine="auto")
+    >>> int(r.sonine), bool(r.truncation_error <= 1e-4)
+    (4, True)
     """
+    sonine, rtol = check_sonine(sonine, rtol)
+    if sonine != 1 or _cumulant_order(cumulants):
+        from . import sonine as _sonine  # lazy: granvisc.sonine imports granvisc.viscosity
+
+        return _sonine.shear_viscosity_sonine(mixture, sonine, thermostat, cumulants, rtol=rtol, engine=engine,
+                                              on_failure=on_failure, state=state)
     scal, gam, cc, etai, stat = _run(mixture, thermostat, cumulants, _LEVEL["full"], engine, on_failure, state)
     return Result(
         eta=scal[..., 0], eta_kinetic=scal[..., 1], eta_kinetic_species=etai, eta_collisional=scal[..., 2],
         gamma=gam, c=cc, zeta=scal[..., 3], pressure=scal[..., 4], status=stat, thermostat=thermostat,
-        cumulants=bool(cumulants), mixture=mixture,
+        cumulants=bool(cumulants), mixture=mixture, sonine=np.ones(stat.shape, dtype=np.int64),
     )
 
 
-def kinetic_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool = True, *, engine: str = "auto",
-                      on_failure: str = "raise", state: Result | None = None) -> Result:
+def kinetic_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool | int = True, *, sonine=1,
+                      rtol: float = SONINE_RTOL, engine: str = "auto", on_failure: str = "raise",
+                      state: Result | None = None) -> Result:
     """Only the homogeneous state and the kinetic part (46); collisional outputs are NaN.
 
-    Same parameters as :func:`shear_viscosity`; skips (50) and (36).
+    Same parameters as :func:`shear_viscosity`; skips (50) and (36).  With ``sonine="auto"``
+    the convergence is judged on :math:`\\eta_k^*`, and ``truncation_error`` is that of
+    :math:`\\eta_k^*`.
     """
+    sonine, rtol = check_sonine(sonine, rtol)
+    if sonine != 1 or _cumulant_order(cumulants):
+        from . import sonine as _sonine
+
+        return _sonine.shear_viscosity_sonine(mixture, sonine, thermostat, cumulants, rtol=rtol, engine=engine,
+                                              on_failure=on_failure, state=state, level=1)
     scal, gam, cc, etai, stat = _run(mixture, thermostat, cumulants, _LEVEL["kinetic"], engine, on_failure, state)
     nan = np.full(stat.shape, np.nan)
     return Result(
         eta=nan, eta_kinetic=scal[..., 1], eta_kinetic_species=etai, eta_collisional=nan, gamma=gam, c=cc,
         zeta=scal[..., 3], pressure=nan, status=stat, thermostat=thermostat, cumulants=bool(cumulants), mixture=mixture,
+        sonine=np.ones(stat.shape, dtype=np.int64),
     )
 
 
-def homogeneous_state(mixture: Mixture, cumulants: bool = True, *, engine: str = "auto", on_failure: str = "raise") -> Result:
+def homogeneous_state(mixture: Mixture, cumulants: bool | int = True, *, engine: str = "auto",
+                      on_failure: str = "raise") -> Result:
     """Only the zeroth-order homogeneous state (35): :math:`\\gamma_i`, :math:`c_i`, :math:`\\zeta^*`.
 
     The same for the driven and the free-cooling case ((30) is formally
-    identical in both).  Viscosity and pressure outputs are NaN.
+    identical in both).  Viscosity and pressure outputs are NaN; ``sonine`` and
+    ``truncation_error`` are None.  ``cumulants``: a bool (as :func:`shear_viscosity`), or an
+    integer K in [2, 5]: the state with :math:`a_{i,2}..a_{i,K}`
+    (:func:`granvisc.sonine.homogeneous_state_sonine`; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
     """
+    if _cumulant_order(cumulants):
+        from . import sonine as _sonine
+
+        K = _sonine._order_of(cumulants)
+        if K > 2:
+            return _sonine.homogeneous_result(mixture, K, engine=engine, on_failure=on_failure)
+        cumulants = True
     scal, gam, cc, etai, stat = _run(mixture, "driven", cumulants, _LEVEL["homogeneous"], engine, on_failure)
     nan = np.full(stat.shape, np.nan)
     return Result(

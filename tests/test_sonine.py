@@ -341,7 +341,7 @@ def test_inelastic_sequence_and_auto():
     r = GS.shear_viscosity_sonine(mix, sonine="auto", rtol=1e-3)
     assert np.all(r.ok)
     r = GS.shear_viscosity_sonine(mix, sonine="auto", rtol=1e-12, on_failure="nan")
-    assert np.all(r.status & gv.status.NO_CONVERGENCE)  # not reachable with N <= 6
+    assert np.all(r.status & gv.status.SONINE_UNCONVERGED) and np.all(r.ok)  # not reachable with N <= 6 (a soft bit)
 
 
 def test_invalid_orders_are_refused():
