@@ -475,8 +475,8 @@ BLOCK = 16384
 def _transfer_terms(m, x, d, chi, alpha, gamma, c, dens):
     """The N-independent parts of (50) and (36), vectorized over points.
 
-    Returns (kco, bulk, p_star): :math:`\eta^c = n\sum_i kco_i\eta^k_i + n^2\,bulk\,\nu_{ref}` with
-    :math:`kco_i = \sum_j\chi_{ij}\sigma_{ij}^3(1+\alpha_{ij})[x_jk_i + \ldots]` over all ordered pairs
+    Returns (kco, bulk, p_star): :math:`\\eta^c = n\\sum_i kco_i\\eta^k_i + n^2\\,bulk\\,\\nu_{ref}` with
+    :math:`kco_i = \\sum_j\\chi_{ij}\\sigma_{ij}^3(1+\\alpha_{ij})[x_jk_i + \\ldots]` over all ordered pairs
     (``collisional_viscosity_pair``'s docstring); only X_{i,0} enters at any order.  Zero where n = 0.
     """
     P, s = m.shape
@@ -654,7 +654,7 @@ def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str 
 
     Returns
     -------
-    (eta_k, eta_k_species, state): reduced :math:`\eta_k^*` [-] of shape ``mixture.shape``, the species
+    (eta_k, eta_k_species, state): reduced :math:`\\eta_k^*` [-] of shape ``mixture.shape``, the species
     shares (..., s) [-], and the homogeneous state used (a :class:`granvisc.Result` for a bool
     ``cumulants`` computed here, else a :class:`SonineState`).  See :func:`granvisc.kinetic_viscosity`
     for the packaged form (``sonine="auto"`` too).
@@ -708,7 +708,7 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven
     -------
     Result
         As :func:`granvisc.shear_viscosity` (``c`` = 2 a_{i,2}), with ``sonine`` the order used per
-        point and ``truncation_error`` :math:`|\eta_N-\eta_{N-1}|/|\eta_N|` (None at a fixed N = 1).
+        point and ``truncation_error`` :math:`|\\eta_N-\\eta_{N-1}|/|\\eta_N|` (None at a fixed N = 1).
     """
     sonine, rtol = check_sonine(sonine, rtol)
     K = _order_of(cumulants)

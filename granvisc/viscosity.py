@@ -112,7 +112,7 @@ class Result:
         (46); with ``sonine="auto"`` the order chosen per point).  None for
         :func:`homogeneous_state` (no viscosity).
     truncation_error : ndarray or None
-        Estimated relative truncation error of eta* [-]: :math:`|\eta^*_N-\eta^*_{N-1}|/|\eta^*_N|`
+        Estimated relative truncation error of eta* [-]: :math:`|\\eta^*_N-\\eta^*_{N-1}|/|\\eta^*_N|`
         at the order N used (of eta_k* for :func:`kinetic_viscosity`); NaN where there is no
         physical solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs
         the N = 2 solve, so it is computed only on request (``sonine >= 2`` or ``"auto"``).
