@@ -18,7 +18,7 @@ from . import __version__
 from . import status as _st
 from .defaults import FIG5_MIXTURE
 from .mixture import Mixture
-from .viscosity import shear_viscosity
+from .viscosity import SONINE_RTOL, check_sonine, shear_viscosity
 
 #: the default mixture (Fig. 5's point, shared with ``esmc run``): read by the arguments and their help
 DEFAULTS = dict(FIG5_MIXTURE)
@@ -47,6 +47,65 @@ def _mixture_args(p):
     t.add_argument("--thermostat", choices=("driven", "free"), default="driven",
                    help="driven: Gaussian thermostat xi = zeta (default); free: free cooling, xi = 0")
     t.add_argument("--no-cumulants", action="store_true", help="set c_i = 0 (as CFD codes such as MFIX do)")
+    t.add_argument("--cumulants", type=_int_arg, default=None, metavar="K",
+                   help="keep the Sonine coefficients a_2..a_K of the homogeneous state (K = 2..5; 2 = the default c_i)")
+    t.add_argument("--sonine", type=_sonine_arg, default=None, metavar="N|auto",
+                   help="Sonine order of the viscosity: 1 (default, the first Sonine approximation) .. 6, or auto "
+                   "(the smallest order converged to --rtol)")
+    t.add_argument("--rtol", type=float, default=None,
+                   help=f"relative tolerance of --sonine auto, in (0, 1) (default {SONINE_RTOL:g})")
+
+
+def _int_arg(text):
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+
+
+def _sonine_arg(text):
+    """``auto`` or an integer (the range is checked by :func:`granvisc.viscosity.check_sonine`)."""
+    t = text.strip().lower()
+    if t == "auto":
+        return "auto"
+    try:
+        return int(t)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer 1..6 or auto, got {text!r}") from None
+
+
+def _theory_kwargs(a, spec_theory=None):
+    """cumulants, sonine, rtol from the flags (over a spec's [theory] entries), validated (ValueError names the flag)."""
+    th = spec_theory or {}
+    if a.no_cumulants and a.cumulants is not None:
+        raise ValueError("give either --no-cumulants or --cumulants K, not both")
+    if a.no_cumulants:
+        cumulants = False
+    elif a.cumulants is not None:
+        cumulants = a.cumulants
+        from ._generated.sonine_enskog import KMAX
+
+        if not 2 <= cumulants <= KMAX:
+            raise ValueError(f"--cumulants must be an integer K in [2, {KMAX}] (a_2..a_K); got {cumulants}")
+    else:
+        cumulants = th.get("cumulants", True)
+    sonine = a.sonine if a.sonine is not None else th.get("sonine", 1)
+    rtol = a.rtol if a.rtol is not None else th.get("rtol", SONINE_RTOL)
+    try:
+        sonine, rtol = check_sonine(sonine, rtol)
+    except ValueError as e:
+        raise ValueError(str(e).replace("sonine must", "--sonine must").replace("rtol must", "--rtol must")) from None
+    return cumulants, sonine, rtol
+
+
+def _theory_text(a, cumulants, sonine, rtol, r):
+    cum = ("neglected (c_i = 0)" if cumulants is False else "kept" if cumulants is True or cumulants == 2
+           else f"a_2..a_{cumulants} (c_i = 2 a_2 shown)")
+    if sonine == "auto":
+        order = f"auto (rtol {rtol:g}): N = {int(np.max(r.sonine))}"
+    else:
+        order = f"N = {sonine}" + (" (first Sonine approximation)" if sonine == 1 else "")
+    return cum, order
 
 
 def _mixture_kwargs(a, overrides=None):
@@ -80,8 +139,9 @@ def _fmt(v):
 
 def cmd_viscosity(a) -> int:
     kw = _mixture_kwargs(a)
+    cumulants, sonine, rtol = _theory_kwargs(a)
     mix = Mixture(**kw)
-    r = shear_viscosity(mix, thermostat=a.thermostat, cumulants=not a.no_cumulants)
+    r = shear_viscosity(mix, thermostat=a.thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol)
     if a.json:
         d = r.as_dict()
         d["mixture"] = {k: v for k, v in kw.items()}
@@ -90,12 +150,20 @@ def cmd_viscosity(a) -> int:
         print(json.dumps(d, indent=2))
         return 0
     s = mix.s
+    cum, order = _theory_text(a, cumulants, sonine, rtol, r)
     lines = [
-        f"granvisc {__version__}: Enskog shear viscosity, first Sonine approximation "
-        "(Garzo & Montanero, Phys. Rev. E 67, 021204 (2003))",
+        f"granvisc {__version__}: Enskog shear viscosity, "
+        + ("first Sonine approximation " if sonine == 1 else "beyond the first Sonine approximation ")
+        + "(Garzo & Montanero, Phys. Rev. E 67, 021204 (2003))",
         f"mixture    {_describe_mixture(kw)}",
         f"theory     thermostat: {a.thermostat} (xi = {'zeta' if a.thermostat == 'driven' else '0'}); "
-        f"cumulants: {'neglected (c_i = 0)' if a.no_cumulants else 'kept'}",
+        f"cumulants: {cum}",
+
+    ]
+    if sonine != 1:  # the first-Sonine output is as before
+        lines.append(f"sonine     {order}" + ("" if r.truncation_error is None else
+                     f"; truncation error estimate |eta_N - eta_N-1|/eta_N = {float(r.truncation_error):.1e}"))
+    lines += [
         "units      reduced, eqs. (60)-(61): eta* = nu eta/(nT), nu = sqrt(pi) n sigma_12^2 v0",
         "",
         f"  eta*        {_fmt(r.eta)}",
@@ -160,11 +228,18 @@ def cmd_sweep(a) -> int:
     if not grid:
         raise ValueError("sweep needs at least one --param NAME=START:STOP:NUM (or a spec file with a [grid])")
     th = dict(spec.get("theory", {}))
-    unknown = set(th) - {"thermostat", "cumulants", "chunk"}
+    unknown = set(th) - {"thermostat", "cumulants", "chunk", "sonine", "rtol"}
     if unknown:
-        raise SpecError(f"unknown [theory] entries {sorted(unknown)}; allowed: thermostat, cumulants, chunk")
+        raise SpecError(f"unknown [theory] entries {sorted(unknown)}; allowed: thermostat, cumulants, chunk, sonine, rtol")
     thermostat = a.thermostat or th.get("thermostat", "driven")
-    cumulants = (not a.no_cumulants) and strict_bool(th.get("cumulants", True), "[theory] cumulants")
+    th_c = th.get("cumulants", True)
+    if not (isinstance(th_c, int) and not isinstance(th_c, bool) and th_c >= 2):
+        th_c = strict_bool(th_c, "[theory] cumulants")
+    th = {**th, "cumulants": th_c}
+    try:
+        cumulants, sonine, rtol = _theory_kwargs(a, th)
+    except ValueError as e:
+        raise SpecError(str(e)) from None
     from .sweep import DEFAULT_CHUNK
 
     chunk = a.chunk if a.chunk is not None else th.get("chunk", DEFAULT_CHUNK)
@@ -181,7 +256,7 @@ def cmd_sweep(a) -> int:
         raise runner.OutputError(f"--out {out} and --results {results} are the same path")
     base = _sweep_base(a, spec)
     table, stats = theory_sweep(
-        base, grid, thermostat=thermostat, cumulants=cumulants, chunk=chunk, results_dir=results,
+        base, grid, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol, chunk=chunk, results_dir=results,
         workers=a.workers if a.workers is not None else run.get("workers"),
         scheduler=a.scheduler or run.get("scheduler"),
         dask_local=a.dask_local if a.dask_local is not None else run.get("dask_local"),
@@ -202,7 +277,7 @@ def build_parser():
     p = argparse.ArgumentParser(
         prog="granvisc",
         description="Shear viscosity of moderately dense granular mixtures (Enskog theory, first Sonine "
-        "approximation). With no command: the full result for the default mixture.",
+        "approximation, or order N with --sonine). With no command: the full result for the default mixture.",
     )
     p.add_argument("--version", action="version", version=f"granvisc {__version__}")
     sub = p.add_subparsers(dest="command")

@@ -29,7 +29,9 @@ Specification file (TOML)::
 
     [theory]                    # granvisc sweep
     thermostat = "driven"       # or "free"
-    cumulants = true
+    cumulants = true            # or false, or an integer K (a_2..a_K of the homogeneous state, K <= 5)
+    sonine = 1                  # Sonine order 1..6, or "auto" (then the columns sonine, truncation_error)
+    rtol = 1e-4                 # tolerance of sonine = "auto"
     chunk = 20000               # grid points per task
 
 (``[esmc]`` holds the simulation settings; see ``esmc.sweep``.)
@@ -317,7 +319,7 @@ def _flat_mixture(base: dict, grid: dict):
     return mix, arrays, params
 
 
-_CHUNK_ARRAYS = (*COLUMNS, "gamma", "c", "eta_kinetic_species", "status")
+_CHUNK_ARRAYS = (*COLUMNS, "gamma", "c", "eta_kinetic_species", "status", "sonine", "truncation_error")
 
 
 def _check_chunk(task, result) -> None:
@@ -329,27 +331,32 @@ def _check_chunk(task, result) -> None:
         if not isinstance(v, np.ndarray):
             raise ValueError(f"column {k!r} is missing")
         want = (n, s) if k in ("gamma", "c", "eta_kinetic_species") else (n,)
-        if v.shape != want or v.dtype.kind not in ("f" if k != "status" else "iu"):
+        if v.shape != want or v.dtype.kind not in ("f" if k not in ("status", "sonine") else "iu"):
             raise ValueError(f"column {k!r} has shape {v.shape} and type {v.dtype}, expected {want}")
 
 
-def _theory_chunk(phi, masses, diameters, fractions, alpha_ij, reference, contact, thermostat, cumulants, engine):
+def _theory_chunk(phi, masses, diameters, fractions, alpha_ij, reference, contact, thermostat, cumulants, engine,
+                  sonine=1, rtol=None):
     """One task of the theory sweep: :func:`granvisc.shear_viscosity` on a slice of the grid (worker side)."""
-    from .viscosity import shear_viscosity
+    from .viscosity import SONINE_RTOL, shear_viscosity
 
     mix = Mixture(phi=phi, masses=masses, diameters=diameters, fractions=fractions, alpha_ij=alpha_ij,
                   reference=tuple(reference), contact=contact)
-    r = shear_viscosity(mix, thermostat=thermostat, cumulants=cumulants, engine=engine, on_failure="nan")
+    r = shear_viscosity(mix, thermostat=thermostat, cumulants=cumulants, engine=engine, on_failure="nan",
+                        sonine=sonine, rtol=SONINE_RTOL if rtol is None else rtol)
     out = {k: np.asarray(getattr(r, k), float).reshape(-1) for k in COLUMNS}
     out["gamma"] = np.asarray(r.gamma, float).reshape(mix.size, mix.s)
     out["c"] = np.asarray(r.c, float).reshape(mix.size, mix.s)
     out["eta_kinetic_species"] = np.asarray(r.eta_kinetic_species, float).reshape(mix.size, mix.s)
     out["status"] = np.asarray(r.status, np.int64).reshape(-1)
+    out["sonine"] = np.asarray(r.sonine, np.int64).reshape(-1)
+    te = r.truncation_error  # None at a fixed N = 1: not estimated (NaN in the table)
+    out["truncation_error"] = (np.full(mix.size, np.nan) if te is None else np.asarray(te, float).reshape(-1))
     return out
 
 
-def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulants: bool = True,
-                 chunk: int = DEFAULT_CHUNK, results_dir=None, workers: int | None = None,
+def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulants: bool | int = True,
+                 sonine=1, rtol: float | None = None, chunk: int = DEFAULT_CHUNK, results_dir=None, workers: int | None = None,
                  scheduler: str | None = None, dask_local: int | None = None, progress=False):
     """Evaluate the theory on the outer product of ``grid`` (name -> values), other inputs from ``base``.
 
@@ -362,7 +369,14 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         Swept parameters (``mass_ratio, size_ratio, x1, phi, alpha``; with the
         per-species form only ``phi, alpha``) -> 1-d values; the first varies slowest.
     thermostat : {"driven", "free"}
-    cumulants : bool
+    cumulants : bool or int
+        As :func:`granvisc.shear_viscosity` (an integer K: a_2..a_K of the homogeneous state).
+    sonine : int or "auto"
+        Sonine order (:func:`granvisc.shear_viscosity`); the table's ``sonine`` column is the
+        order used per point and ``truncation_error`` the relative change from the order
+        before (NaN at a fixed order 1, where it is not estimated).
+    rtol : float, optional
+        Tolerance of ``sonine="auto"`` (default :data:`granvisc.viscosity.SONINE_RTOL`).
     chunk : int
         Grid points per task (>= 1).
     results_dir : path-like, optional
@@ -381,7 +395,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
     table : dict
         1-d columns: the parameters, the outputs of :func:`granvisc.shear_viscosity`
         (reduced units (60)-(61); per species ``gamma_1``, ``c_1``, ``eta_kinetic_1``, ...),
-        ``thermostat``, ``cumulants``, ``status``, ``status_text`` and provenance
+        ``sonine``, ``truncation_error``, ``thermostat``, ``cumulants``, ``status``, ``status_text`` and provenance
         (``granvisc_version``, ``git_revision``).  No physical solution: NaN.
     stats : granvisc.runner.RunStats
 
@@ -392,11 +406,19 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         that cannot be swept, ``chunk < 1``, a bad thermostat.
     """
     from . import _engine
-    from .viscosity import THERMOSTATS
+    from .viscosity import SONINE_RTOL, THERMOSTATS, _cumulant_order, check_sonine
 
     if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
-    cumulants = strict_bool(cumulants, "cumulants", strings=False)
+    if _cumulant_order(cumulants):
+        from .sonine import _order_of
+
+        cumulants = _order_of(cumulants)
+        if cumulants == 2:
+            cumulants = True
+    else:
+        cumulants = strict_bool(cumulants, "cumulants", strings=False)
+    sonine, rtol = check_sonine(sonine, SONINE_RTOL if rtol is None else rtol)
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise ValueError(f"chunk must be an integer >= 1 (grid points per task); got {chunk!r}")
     contact = base.get("contact")
@@ -408,14 +430,16 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
     spec_key = _runner.canonical({
         "kind": "granvisc-theory", "version": __version__, "base": base,
         "grid": {k: np.asarray(v, float).tolist() for k, v in grid.items()},
-        "thermostat": thermostat, "cumulants": bool(cumulants), "chunk": int(chunk), "engine": engine,
+        "thermostat": thermostat, "cumulants": cumulants, "chunk": int(chunk), "engine": engine,
+        # only beyond the first Sonine approximation (the keys of first-Sonine sweeps are unchanged)
+        **({"sonine": sonine, "rtol": rtol} if sonine != 1 else {}),
     })
     tasks = []
     bounds = [(lo, min(lo + chunk, N)) for lo in range(0, N, chunk)]
     for i, (lo, hi) in enumerate(bounds):
         args = {k: v[lo:hi] for k, v in arrays.items()}
-        args.update(reference=list(mix.reference), contact=contact, thermostat=thermostat, cumulants=bool(cumulants),
-                    engine=engine)
+        args.update(reference=list(mix.reference), contact=contact, thermostat=thermostat, cumulants=cumulants,
+                    engine=engine, sonine=sonine, rtol=rtol)
         tasks.append(_runner.Task(key=_runner.key_of({**spec_key, "chunk_index": i}), func="granvisc.sweep:_theory_chunk",
                                   args=args, cost=hi - lo, weight=hi - lo))
     prov = _runner.provenance()
@@ -446,8 +470,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
             raise RuntimeError(f"the results of {len(missing)} block(s) in {store.directory} were removed or damaged "
                                "while the sweep ran (another process writing the same results folder?)")
         parts = [parts[t.key] for t in tasks]
-    res = {k: np.concatenate([p[0][k] for p in parts]) if parts else np.zeros(0) for k in
-           (*COLUMNS, "gamma", "c", "eta_kinetic_species", "status")}
+    res = {k: np.concatenate([p[0][k] for p in parts]) if parts else np.zeros(0) for k in _CHUNK_ARRAYS}
     revs = sorted({p[1].get("git_revision", "unknown") for p in parts})
     table = dict(params)
     for k in COLUMNS:
@@ -456,8 +479,10 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         table[f"gamma_{i + 1}"] = res["gamma"][:, i]
         table[f"c_{i + 1}"] = res["c"][:, i]
         table[f"eta_kinetic_{i + 1}"] = res["eta_kinetic_species"][:, i]
+    table["sonine"] = res["sonine"].astype(np.int64)
+    table["truncation_error"] = res["truncation_error"]
     table["thermostat"] = np.full(N, thermostat, dtype=object)
-    table["cumulants"] = np.full(N, bool(cumulants))
+    table["cumulants"] = np.full(N, cumulants)
     table["status"] = res["status"].astype(np.int64)
     texts = {int(c): _st.describe(c) for c in np.unique(table["status"])}
     table["status_text"] = np.array([texts[c] for c in table["status"].tolist()], dtype=object)
@@ -466,10 +491,10 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
     return table, stats
 
 
-def theory_grid(base: dict, params: dict, thermostat="driven", cumulants=True) -> dict:
+def theory_grid(base: dict, params: dict, thermostat="driven", cumulants=True, sonine=1, rtol=None) -> dict:
     """The table of :func:`theory_sweep` computed in this process (no pool, no result files)."""
-    table, _ = theory_sweep(base, params, thermostat=thermostat, cumulants=cumulants, chunk=max(1, _grid_size(params)),
-                            workers=1)
+    table, _ = theory_sweep(base, params, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
+                            chunk=max(1, _grid_size(params)), workers=1)
     return table
 
 
