@@ -22,7 +22,8 @@ NO_CONVERGENCE = 32  #: the multi-species Newton iteration did not converge
 NEGATIVE_ETA = 64  #: the total shear viscosity is not positive (eta_c < -eta_k; only with :math:`|c_i| \gg 1`)
 #: ``sonine="auto"``: no order up to N_max changes eta by less than rtol; the N_max value is returned (soft flag:
 #: the Sonine series is at best asymptotic there, typically at strong dissipation)
-SONINE_UNCONVERGED = 128
+#: (512: bits 128 and 256 are kept unassigned, as earlier versions' readers of stored tables treat them as unknown)
+SONINE_UNCONVERGED = 512
 
 KNOWN = (NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | LARGE_CUMULANT | NO_CONVERGENCE | NEGATIVE_ETA
          | SONINE_UNCONVERGED)
