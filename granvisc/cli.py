@@ -93,8 +93,10 @@ def _theory_kwargs(a, spec_theory=None):
     rtol = a.rtol if a.rtol is not None else th.get("rtol", SONINE_RTOL)
     try:
         sonine, rtol = check_sonine(sonine, rtol)
-    except ValueError as e:
-        raise ValueError(str(e).replace("sonine must", "--sonine must").replace("rtol must", "--rtol must")) from None
+    except ValueError as e:  # named as the user gave it: the flag, or the spec entry
+        so = "--sonine" if a.sonine is not None or not th else "[theory] sonine"
+        rt = "--rtol" if a.rtol is not None or not th else "[theory] rtol"
+        raise ValueError(str(e).replace("sonine must", f"{so} must").replace("rtol must", f"{rt} must")) from None
     return cumulants, sonine, rtol
 
 
