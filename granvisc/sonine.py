@@ -580,17 +580,35 @@ def _solve(mixture, n, thermostat, K, st):
                 singular=out["singular"])
 
 
-def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2):
+def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="python"):
     """Order ``sonine`` (int) or the adaptive order (``"auto"``, tolerance ``rtol``) at every point.
 
     Returns a dict of (P, ...) arrays: ``eta_k``, ``etai``, ``eta_c`` (NaN at level 1), ``pressure``,
     ``singular``, ``order`` (the order used), ``error`` (relative change from the order before, NaN
     at order 1 or where not finite) and ``unconverged`` (auto: no change below ``rtol`` up to NMAX).
     The convergence is judged on eta* (level 2) or eta_k* (level 1).  In auto, a point is solved
-    again at the next order only while it has not converged.
+    again at the next order only while it has not converged.  ``engine``: "python" (NumPy, stacked
+    solves) or "numba" (compiled, per point: :func:`_numba_kernel`).
     """
     m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok = _inputs(mixture, thermostat, K, st)
     P, s = m.shape
+    if engine == "numba":
+        idx = np.flatnonzero(ok)
+        etai = np.full((P, s), np.nan)
+        eta_c = np.full(P, np.nan)
+        p_star = np.full(P, np.nan)
+        singular = np.zeros(P, dtype=bool)
+        order = np.full(P, 1 if sonine == "auto" else int(sonine), dtype=np.int64)
+        error = np.full(P, np.nan)
+        unconverged = np.zeros(P, dtype=bool)
+        if idx.size:
+            out = _solve_orders_numba(m[idx], x[idx], d[idx], chi[idx], alpha[idx], gamma[idx], c[idx], zeta[idx],
+                                      kappa[idx], dens[idx], nu_ref[idx], sonine, rtol, K >= 2, level)
+            for arr, v in zip((etai, eta_c, p_star, singular, order, error, unconverged), out):
+                arr[idx] = v
+        error[~np.isfinite(error)] = np.nan
+        return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=eta_c, pressure=p_star, singular=singular,
+                    order=order, error=error, unconverged=unconverged)
     auto = sonine == "auto"
     nmax = NMAX if auto else int(sonine)
     etai = np.full((P, s), np.nan)
@@ -726,7 +744,10 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
     st = _state_for(mixture, K, state, engine=engine, on_failure=on_failure)
     status = np.array(np.reshape(st.status, (mixture.size,)), copy=True)
-    out = _solve_orders(mixture, thermostat, K, st, sonine, rtol, level)
+    from . import _engine
+
+    eng = _engine.choose(engine, mixture.size, mixture.s)
+    out = _solve_orders(mixture, thermostat, K, st, sonine, rtol, level, engine=eng)
     status = np.where(out["unconverged"], status | _st.SONINE_UNCONVERGED, status)
     eta_k = out["eta_k"]
     if level == 2:
@@ -754,3 +775,199 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven
                   pressure=pressure, status=status.reshape(shape), thermostat=thermostat,
                   cumulants=K if K > 2 else K == 2, mixture=mixture,
                   sonine=out["order"].reshape(shape), truncation_error=err)
+
+
+# ------------------------------------------------------------------ the compiled engine of the order-N solve
+# Above granvisc._engine's threshold (64 binary points) the order-N solve runs compiled: per point, the
+# pair cores (the same generated tau_pair/tau_self, Numba-compiled), the sN x sN matrix of sonine_matrix,
+# row equilibration and Gaussian elimination with partial pivoting, order after order (auto: stopping
+# at the first converged order).  The parts that do not depend on the order (the c_i corrections of the
+# leading block, the right-hand side with Lambda~^p, the transfer terms of (50)) are computed vectorized
+# (NumPy) and passed in.  Both engines give the same numbers to rounding (tests/test_sonine_api.py).
+_NB = {}
+
+
+def _numba_kernel():
+    """The compiled kernel (built on first use; Numba's cache on disk, invalidated with the generated code)."""
+    if "k" in _NB:
+        return _NB["k"]
+    import hashlib
+    from pathlib import Path
+
+    import numba
+
+    here = Path(__file__).parent
+    cache = here / "__pycache__"
+    h = hashlib.sha256()
+    for p in (Path(__file__), here / "_generated" / "sonine.py"):
+        h.update(p.read_bytes())
+    marker = cache / "granvisc-sonine-kernel.sha256"
+    try:  # Numba checks a cached function against its own file only; tau_pair is inlined from _generated
+        if not (marker.exists() and marker.read_text() == h.hexdigest()):
+            cache.mkdir(exist_ok=True)
+            for f in cache.glob("sonine.*"):
+                if f.suffix in (".nbi", ".nbc"):
+                    f.unlink()
+            marker.write_text(h.hexdigest())
+    except OSError:  # read-only installation
+        pass
+    opts = dict(cache=True, nogil=True, error_model="numpy")
+    tau_pair = numba.njit(**opts)(_S.tau_pair)
+    tau_self = numba.njit(**opts)(_S.tau_self)
+    norms = np.array(_S.norms(), dtype=float)
+    dil = np.array(_S.dilation(), dtype=float).reshape(NMAX, NMAX)
+    NM = NMAX
+
+    @numba.njit(parallel=True, **opts)
+    def kernel(b, w, alpha, m, c00, zeta, kappa, rhs, x, gamma, nu_ref, dens, kco, bulk, n_lo, n_hi, auto, rtol,
+               etai, order, error, unconv, singular):
+        P, s = b.shape
+        for p in numba.prange(P):
+            S = s * NM
+            M = np.zeros((s, NM, s, NM))
+            for i in range(s):
+                for j in range(s):
+                    a = alpha[p, i, j]
+                    wij = w[p, i, j]
+                    if i == j:
+                        t = tau_self(b[p, i], a)
+                        for u in range(NM):
+                            for v in range(NM):
+                                M[i, u, i, v] += wij * t[u * NM + v]
+                        continue
+                    mji = m[p, j] / (m[p, i] + m[p, j])
+                    mij = m[p, i] / (m[p, i] + m[p, j])
+                    t = tau_pair(b[p, i], b[p, j], mji, mij, a)
+                    for u in range(NM):
+                        for v in range(NM):
+                            M[i, u, i, v] += wij * t[u * NM + v]
+                            M[i, u, j, v] += wij * t[NM * NM + u * NM + v]
+                for j in range(s):
+                    M[i, 0, j, 0] += c00[p, i, j]
+                xi = kappa[p] * zeta[p]
+                for u in range(NM):
+                    M[i, u, i, u] += (2.0 * zeta[p] - 0.5 * xi) * norms[u]
+                    for v in range(NM):
+                        M[i, u, i, v] += 0.5 * zeta[p] * dil[u, v]
+            prev = np.nan
+            A = np.empty((S, S))
+            r = np.empty(S)
+            for n in range(n_lo, n_hi + 1):
+                k = s * n
+                for i in range(s):
+                    for u in range(n):
+                        for j in range(s):
+                            for v in range(n):
+                                A[i * n + u, j * n + v] = M[i, u, j, v]
+                        r[i * n + u] = rhs[p, i, u]
+                bad = False
+                for row in range(k):  # rows equilibrated
+                    sc = 0.0
+                    for col in range(k):
+                        sc = max(sc, abs(A[row, col]))
+                    if not np.isfinite(sc) or not np.isfinite(r[row]):
+                        bad = True
+                    if sc > 0.0 and np.isfinite(sc):
+                        for col in range(k):
+                            A[row, col] /= sc
+                        r[row] /= sc
+                if not bad:  # Gaussian elimination, partial pivoting
+                    for col in range(k):
+                        piv = col
+                        for row in range(col + 1, k):
+                            if abs(A[row, col]) > abs(A[piv, col]):
+                                piv = row
+                        if not (abs(A[piv, col]) > 0.0):
+                            bad = True
+                            break
+                        if piv != col:
+                            for cc in range(k):
+                                A[col, cc], A[piv, cc] = A[piv, cc], A[col, cc]
+                            r[col], r[piv] = r[piv], r[col]
+                        for row in range(col + 1, k):
+                            f = A[row, col] / A[col, col]
+                            if f != 0.0:
+                                for cc in range(col, k):
+                                    A[row, cc] -= f * A[col, cc]
+                                r[row] -= f * r[col]
+                    if not bad:
+                        for row in range(k - 1, -1, -1):
+                            acc = r[row]
+                            for cc in range(row + 1, k):
+                                acc -= A[row, cc] * r[cc]
+                            r[row] = acc / A[row, row]
+                val = 0.0
+                for i in range(s):
+                    e = x[p, i] * gamma[p, i] ** 2 * r[i * n] * nu_ref[p]
+                    if bad or not np.isfinite(e):
+                        bad = True
+                    etai[p, i] = e
+                    val += e * (1.0 + dens[p] * kco[p, i])
+                val += dens[p] ** 2 * bulk[p] * nu_ref[p]
+                order[p] = n
+                if bad:
+                    singular[p] = True
+                    for i in range(s):
+                        etai[p, i] = np.nan
+                    error[p] = np.nan
+                    break
+                if n > n_lo:
+                    error[p] = abs(val - prev) / abs(val)
+                if auto and n >= 2 and error[p] <= rtol:
+                    break
+                prev = val
+            if auto and not singular[p] and not (error[p] <= rtol):
+                unconv[p] = True
+
+    _NB["k"] = kernel
+    return kernel
+
+
+def _solve_orders_numba(m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, sonine, rtol, cumulants, level):
+    """The compiled engine of :func:`_solve_orders` on the points given (all with a finite state)."""
+    P, s = m.shape
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    w = x[:, None, :] * sig**2 * chi
+    b = m / (2.0 * gamma)
+    c00 = np.zeros((P, s, s))
+    if cumulants:  # the c_i terms of (C7)-(C8) in the leading block, as sonine_matrix
+        for i in range(s):
+            for j in range(s):
+                a = alpha[:, i, j]
+                if i == j:
+                    f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, i], 0.5, a)
+                    f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, i], 0.5, a)
+                    c00[:, i, i] += w[:, i, i] * (f1[1] + f1[2] + f2[1] + f2[2]) * c[:, i]
+                    continue
+                mu_ji = m[:, j] / (m[:, i] + m[:, j])
+                f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, j], mu_ji, a)
+                f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, j], mu_ji, a)
+                c00[:, i, i] += w[:, i, j] * f1[2] * c[:, j]
+                c00[:, i, j] += w[:, i, j] * f2[1] * c[:, i]
+    rhs = np.zeros((P, s, NMAX))
+    rhs[:, :, 0] = 1.0 / gamma
+    if np.any(dens > 0):
+        for i in range(s):
+            for j in range(s):
+                mu_ji = m[:, j] / (m[:, i] + m[:, j])
+                lam = np.array(np.broadcast_arrays(*_E.lambda_sonine(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
+                               dtype=float).T
+                rhs[:, i, :] -= (dens * x[:, j] * sig[:, i, j] ** 3 * chi[:, i, j] / gamma[:, i])[:, None] * lam
+    if level >= 2:
+        kco, bulk, p_star = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens)
+    else:
+        kco, bulk, p_star = np.zeros((P, s)), np.zeros(P), np.full(P, np.nan)
+    auto = sonine == "auto"
+    n_hi = NMAX if auto else int(sonine)
+    n_lo = 1 if auto else max(1, n_hi - 1)
+    etai = np.full((P, s), np.nan)
+    order = np.zeros(P, dtype=np.int64)
+    error = np.full(P, np.nan)
+    unconv = np.zeros(P, dtype=bool)
+    singular = np.zeros(P, dtype=bool)
+    C = np.ascontiguousarray
+    _numba_kernel()(C(b), C(w), C(alpha), C(m), c00, C(zeta), C(kappa), rhs, C(x), C(gamma), C(nu_ref), C(dens),
+                    kco, bulk, n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0), etai, order, error, unconv,
+                    singular)
+    eta_c = dens * np.sum(kco * etai, axis=1) + dens**2 * bulk * nu_ref if level >= 2 else np.full(P, np.nan)
+    return etai, eta_c, p_star, singular, order, error, unconv

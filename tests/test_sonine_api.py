@@ -295,3 +295,25 @@ def test_cli_sweep_spec_sonine(tmp_path, capsys):
     bad.write_text('[theory]\nsonine = "often"\n[grid]\nalpha = [0.7]\n')
     assert cli.main(["sweep", str(bad), "--out", str(tmp_path / "b.csv"), "--no-progress"]) == 2
     assert "[theory] sonine" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ the two engines of the order-N solve
+def test_compiled_and_numpy_engines_agree():
+    rng = np.random.default_rng(7)
+    n = 80  # above the python engine's 64 points: "auto" compiles
+    mix = gv.Mixture(mass_ratio=10 ** rng.uniform(-1, 1, n), size_ratio=10 ** rng.uniform(-0.3, 0.3, n),
+                     x1=rng.uniform(0, 1, n), phi=rng.uniform(0, 0.5, n), alpha=rng.uniform(0.5, 1, n))
+    for sonine, level in (("auto", 2), (3, 2), ("auto", 1), (1, 2)):
+        kw = dict(sonine=sonine, rtol=1e-3, on_failure="nan", level=level)
+        if sonine == 1:
+            kw["cumulants"] = 3  # N = 1 through granvisc.sonine (not the kernel)
+        a = GS.shear_viscosity_sonine(mix, engine="numba", **kw)
+        b = GS.shear_viscosity_sonine(mix, engine="python", **kw)
+        np.testing.assert_array_equal(a.sonine, b.sonine)
+        np.testing.assert_array_equal(a.status, b.status)
+        for k in ("eta", "eta_kinetic", "eta_kinetic_species", "eta_collisional", "pressure"):
+            # tau^pq compiled vs NumPy: the high-order elements cancel (book/sonine.md: <= 2e-9 per element),
+            # eta to ~1e-12 (measured 2e-12); elimination vs LAPACK: rounding
+            np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-10, equal_nan=True)
+        if sonine != 1:
+            np.testing.assert_allclose(a.truncation_error, b.truncation_error, rtol=1e-5, atol=1e-12, equal_nan=True)
