@@ -142,6 +142,13 @@ class Mixture:
         :math:`v_0=\\sqrt{2T(1/m_a+1/m_b)}` set the reduced units (60)-(61).
         Default (0, 1); (0, 0) for one species.
 
+    Raises
+    ------
+    ValueError
+        For any parameter outside its valid range; the message names it.
+
+    Notes
+    -----
     Every parameter must be a real number or an array of them: strings (``phi="0.2"``),
     bools, complex numbers and None are refused with a ``ValueError`` naming it.
 
@@ -149,11 +156,6 @@ class Mixture:
     dataclass): its arrays are read-only copies of the input and assigning an attribute
     raises ``AttributeError``, so derived numbers (the cached contact values) can never
     go stale.  :meth:`replace` returns a new, validated mixture with some parameters changed.
-
-    Raises
-    ------
-    ValueError
-        For any parameter outside its valid range; the message names it.
     """
 
     __slots__ = ("phi", "masses", "diameters", "fractions", "alpha_ij", "contact_model", "reference", "_chi")

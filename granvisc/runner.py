@@ -93,7 +93,7 @@ class ResultWarning(UserWarning):
 
 
 class SchedulerUnreachable(ValueError):
-    """No Dask scheduler answered at the given address within :data:`DASK_CONNECT_TIMEOUT_S`."""
+    """No Dask scheduler answered at the given address within ``DASK_CONNECT_TIMEOUT_S`` (10 s)."""
 
 
 # ------------------------------------------------------------------- keys
@@ -643,6 +643,12 @@ def run_tasks(
 ) -> RunStats:
     """Compute every task whose result is not in ``store``; write each result as it finishes.
 
+    Signals.  SIGTERM is handled like Ctrl-C while this runs (in the main thread, see
+    ``deferred_signals``): at the next safe point the pool's workers are stopped,
+    finished results are kept, and :class:`Interrupted` (a ``KeyboardInterrupt``) is
+    raised; a task computed in this process is interrupted at once.  Pool workers also die with this process if it is
+    killed outright (``_die_with_parent``).
+
     Parameters
     ----------
     tasks : iterable of Task
@@ -665,12 +671,6 @@ def run_tasks(
         back from ``store`` does not belong to ``task`` (wrong columns, lengths, ...).  Every
         finished file is read back before it is reused; one that cannot be read or fails this
         check counts as missing: a :class:`ResultWarning` names the file and it is recomputed.
-
-    Signals.  SIGTERM is handled like Ctrl-C while this runs (in the main thread, see
-    :func:`deferred_signals`): at the next safe point the pool's workers are stopped,
-    finished results are kept, and :class:`Interrupted` (a ``KeyboardInterrupt``) is
-    raised; a task computed in this process is interrupted at once.  Pool workers also die with this process if it is
-    killed outright (:func:`_die_with_parent`).
 
     Returns
     -------
@@ -814,7 +814,7 @@ def _flag_signal(signum, frame):
 
 
 def check_interrupt() -> None:
-    """Raise :class:`Interrupted` if SIGINT/SIGTERM arrived since the last check (see :func:`deferred_signals`)."""
+    """Raise :class:`Interrupted` if SIGINT/SIGTERM arrived since the last check (see ``deferred_signals``)."""
     signum = _signal_state["pending"]
     if signum is not None:
         _signal_state["pending"] = None
