@@ -18,7 +18,7 @@ For every setting (N = 1 .. NMAX fixed, ``auto`` at rtol = 1e-3 and 1e-4):
   truncation error <= 1e-4), and the share of points where it is not: there (strong dissipation
   with a dilute heavy or light species) the series does not converge and no order is "the" value;
 * **error against the ESMC**: RMS and largest relative deviation of eta* from the simulations
-  of the book (``book/data/fig*.csv``, all 110 rows: Figs. 2-8, driven), and the share of rows
+  of the book (``book/data/fig*.csv``: Figs. 2-8, driven; 110 rows, 73 distinct points), and the share of rows
   within one and two of the ESMC's standard errors.
 """
 

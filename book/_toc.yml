@@ -1,4 +1,4 @@
-# Table of contents: the seven chapters of issue 4.
+# Table of contents: the seven chapters of issue 4, and the Sonine-order chapter after the results.
 format: jb-book
 root: intro
 options:
@@ -9,6 +9,7 @@ chapters:
   - file: derivations
   - file: verification
   - file: results
+  - file: sonine
   - file: performance
   - file: api/index
     sections:

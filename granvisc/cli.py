@@ -64,7 +64,7 @@ def _int_arg(text):
 
 
 def _sonine_arg(text):
-    """``auto`` or an integer (the range is checked by :func:`granvisc.viscosity.check_sonine`)."""
+    """``auto`` or an integer (the range is checked by ``granvisc.viscosity.check_sonine``)."""
     t = text.strip().lower()
     if t == "auto":
         return "auto"

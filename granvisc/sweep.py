@@ -376,7 +376,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         order used per point and ``truncation_error`` the relative change from the order
         before (NaN at a fixed order 1, where it is not estimated).
     rtol : float, optional
-        Tolerance of ``sonine="auto"`` (default :data:`granvisc.viscosity.SONINE_RTOL`).
+        Tolerance of ``sonine="auto"`` (default ``granvisc.viscosity.SONINE_RTOL``).
     chunk : int
         Grid points per task (>= 1).
     results_dir : path-like, optional

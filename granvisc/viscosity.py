@@ -9,7 +9,7 @@ integrals are generated from the SymPy derivations (``granvisc/_generated``);
 this module only validates, dispatches and packages.
 
 Beyond the first Sonine approximation (``sonine=N`` or ``"auto"``, ``cumulants=K``) the
-calculation is :mod:`granvisc.sonine`'s (imported on first use); ``sonine=1`` with a bool
+calculation is ``granvisc.sonine``'s (imported on first use); ``sonine=1`` with a bool
 ``cumulants`` is the first-Sonine kernel, unchanged.
 """
 
@@ -107,15 +107,6 @@ class Result:
     cumulants : bool or int
         As requested: a bool (False: c_i = 0; True: c_i of (43)), or the order K >= 3 of the
         Sonine coefficients a_{i,2}..a_{i,K} of the homogeneous state.
-    sonine : ndarray of int or None
-        The Sonine order N of the viscosity at every point (1: the first Sonine approximation
-        (46); with ``sonine="auto"`` the order chosen per point).  None for
-        :func:`homogeneous_state` (no viscosity).
-    truncation_error : ndarray or None
-        Estimated relative truncation error of eta* [-]: :math:`|\\eta^*_N-\\eta^*_{N-1}|/|\\eta^*_N|`
-        at the order N used (of eta_k* for :func:`kinetic_viscosity`); NaN where there is no
-        physical solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs
-        the N = 2 solve, so it is computed only on request (``sonine >= 2`` or ``"auto"``).
     """
 
     eta: np.ndarray
@@ -130,7 +121,14 @@ class Result:
     thermostat: str = "driven"
     cumulants: bool | int = True
     mixture: Mixture | None = field(default=None, repr=False)
+    #: The Sonine order N of the viscosity at every point (int array): 1 is the first Sonine
+    #: approximation (46); with ``sonine="auto"`` the order chosen per point.  None for
+    #: :func:`homogeneous_state` (no viscosity).
     sonine: np.ndarray | None = None
+    #: Estimated relative truncation error of eta* [-], :math:`|\eta^*_N-\eta^*_{N-1}|/|\eta^*_N|` at
+    #: the order N used (of eta_k* for :func:`kinetic_viscosity`); NaN where there is no physical
+    #: solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs the N = 2
+    #: solve, so it is computed only on request (``sonine >= 2`` or ``"auto"``).
     truncation_error: np.ndarray | None = None
 
     @property
@@ -278,11 +276,11 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
         Keep the fourth cumulants :math:`c_i` of (43) (default).  ``False`` sets
         :math:`c_i = 0` everywhere, as CFD codes such as MFIX do.  A bool (or 0/1);
         strings are a ``ValueError``.  An integer K in [2, 5]: the homogeneous state with the
-        Sonine coefficients :math:`a_{i,2}..a_{i,K}` (:func:`granvisc.sonine.homogeneous_state_sonine`;
+        Sonine coefficients :math:`a_{i,2}..a_{i,K}` (``granvisc.sonine.homogeneous_state_sonine``;
         K = 2 is ``True``; :math:`a_{i,3..K}` enter the viscosity through :math:`\\gamma_i` and
         :math:`\\zeta^{(0)}`).
     sonine : int or "auto"
-        Sonine order N of the first-order distribution (:mod:`granvisc.sonine`): 1 (default) is
+        Sonine order N of the first-order distribution (``granvisc.sonine``): 1 (default) is
         the first Sonine approximation (46), this kernel, unchanged bit for bit; 2..NMAX (6) solves
         the sN x sN system that generalizes (46) (dilute and dense; (50) with the order-N
         :math:`\\eta^k_i`); ``"auto"``: at every point the smallest N >= 2 whose result changes
@@ -291,7 +289,7 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
         floats, integers outside [1, 6]) is a ``ValueError``.
     rtol : float
         Relative tolerance of ``sonine="auto"``, in (0, 1); default
-        :data:`granvisc.viscosity.SONINE_RTOL` = 1e-4.
+        ``granvisc.viscosity.SONINE_RTOL`` = 1e-4.
     engine : {"auto", "python", "numba"}
         ``"auto"``: by cost, points x s^3 (plain Python below 64 binary points, or one
         point of 8 species; Numba-compiled above).  Both engines run the same algorithm
@@ -372,7 +370,7 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = True, *, engine:
     identical in both).  Viscosity and pressure outputs are NaN; ``sonine`` and
     ``truncation_error`` are None.  ``cumulants``: a bool (as :func:`shear_viscosity`), or an
     integer K in [2, 5]: the state with :math:`a_{i,2}..a_{i,K}`
-    (:func:`granvisc.sonine.homogeneous_state_sonine`; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
+    (``granvisc.sonine.homogeneous_state_sonine``; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
     """
     if _cumulant_order(cumulants):
         from . import sonine as _sonine

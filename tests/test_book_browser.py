@@ -54,6 +54,7 @@ CHAPTERS = [
     "derivations.html",
     "verification.html",
     "results.html",
+    "sonine.html",
     "performance.html",
     "api/index.html",
 ]
@@ -64,10 +65,11 @@ MIN_FIGURES = {
     "verification.html": 4,   # elastic, one species, phi -> 0, tracer (+ theory vs ESMC with data)
     "results.html": 8,        # the paper's Figs. 1-8
     "performance.html": 4,    # theory benchmark, stability maps, round-off map
+    "sonine.html": 3,         # where it stops converging, ESMC per N, run time against error
 }
 #: Pages that must contain typeset math.
 MUST_HAVE_MATH = {"theory.html", "quickstart.html", "results.html", "intro.html", "derivations.html",
-                  "verification.html", "performance.html"}
+                  "verification.html", "performance.html", "sonine.html"}
 #: What the Results chapter prints under a figure whose ESMC file is missing (book/results.md).
 NO_ESMC_MARKER = "yet: theory only"
 
