@@ -623,21 +623,49 @@ class _Terminate(Exception):
     pass
 
 
+class _NotedSignal:
+    """The first SIGINT/SIGTERM noted while the kernel runs (``signum`` None until one arrives)."""
+
+    __slots__ = ("signum",)
+
+    def __init__(self):
+        self.signum = None
+
+    def raise_if_noted(self):
+        if self.signum == signal.SIGTERM:
+            raise _Terminate()
+        if self.signum is not None:
+            raise KeyboardInterrupt()
+
+
 @contextlib.contextmanager
-def _sigterm_as_interrupt():
-    """Turn SIGTERM into an exception at the next Python bytecode (main thread only)."""
+def _deferred_signals():
+    """Note SIGINT/SIGTERM while the run loop runs and act on them between kernel chunks (main thread only).
+
+    An exception raised from a signal handler lands at whatever bytecode runs then: while the
+    first chunk compiles that is inside Numba's compiler or an llvmlite finalizer, which prints
+    an "Exception ignored ... Traceback" and can lose the interrupt.  The handler only notes
+    the signal; the loop raises it at the next chunk boundary (a chunk lasts about
+    ``CHUNK_SECONDS``), where the state is consistent and is saved.  A second signal of the
+    same kind raises at once.
+    """
+    noted = _NotedSignal()
     if threading.current_thread() is not threading.main_thread():
-        yield
+        yield noted
         return
 
     def handler(signum, frame):
-        raise _Terminate()
+        if noted.signum == signum:
+            noted.raise_if_noted()
+        noted.signum = signum
 
-    old = signal.signal(signal.SIGTERM, handler)
+    old_int = signal.signal(signal.SIGINT, handler)
+    old_term = signal.signal(signal.SIGTERM, handler)
     try:
-        yield
+        yield noted
     finally:
-        signal.signal(signal.SIGTERM, old)
+        signal.signal(signal.SIGINT, old_int)
+        signal.signal(signal.SIGTERM, old_term)
 
 
 @contextlib.contextmanager
@@ -852,12 +880,14 @@ def _execute(system, params, layout, cfg, state, *, threads, progress, checkpoin
         last_save = time.perf_counter()
         first = True
         try:
-            with _sigterm_as_interrupt():
+            with _deferred_signals() as noted:
                 while int(state.ist[:, IS_STEP].min()) < total:
+                    noted.raise_if_noted()
                     done = int(state.ist[:, IS_STEP].min())
                     t0 = time.perf_counter()
                     _run_kernel(system, cfg, state, layout, chunk)
                     el = time.perf_counter() - t0
+                    noted.raise_if_noted()
                     now = int(state.ist[:, IS_STEP].min())
                     bar.update(now - done)
                     if not first and el > 0:
