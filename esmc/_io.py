@@ -161,32 +161,12 @@ class OutputLock:
         return False
 
 
-_TRUE = ("true", "yes", "1")
-_FALSE = ("false", "no", "0")
-
-
 def strict_bool(value, name: str) -> bool:
-    """``value`` as a bool: a bool, 0/1, or true/false/yes/no/1/0 in any case; else ValueError naming ``name``.
+    """``value`` as a bool (a bool, 0/1, or true/false, yes/no, on/off, 1/0 in any case), else ValueError naming ``name``.
 
-    Uses granvisc's shared helper (:func:`granvisc.validate.strict_bool`, which also reads on/off)
-    where this granvisc has it.
+    The one parser is granvisc's (:func:`granvisc.validate.strict_bool`); esmc's spec keys and
+    flags read strings, so strings are accepted.
     """
-    try:
-        from granvisc.validate import strict_bool as shared
-    except ImportError:  # an older granvisc: esmc's own, same meaning
-        shared = None
-    if shared is not None:
-        return shared(value, name)
-    if isinstance(value, bool):
-        return value
-    if type(value).__name__ == "bool_":  # numpy.bool_
-        return bool(value)
-    if isinstance(value, int) and value in (0, 1):
-        return bool(value)
-    if isinstance(value, str):
-        v = value.strip().lower()
-        if v in _TRUE:
-            return True
-        if v in _FALSE:
-            return False
-    raise ValueError(f"{name} must be true or false (true/false, yes/no, 1/0); got {value!r}")
+    from granvisc.validate import strict_bool as shared
+
+    return shared(value, name)
