@@ -2,11 +2,13 @@
 
 Enskog kinetic theory, Chapman-Enskog to first order in the shear rate, first
 Sonine approximation (Garzo & Montanero, Phys. Rev. E 67, 021204 (2003)),
-for any number of species.
+for any number of species; beyond it with ``sonine=N`` (N <= 6) or ``sonine="auto"``
+(``granvisc.sonine``, imported on first use).
 
 >>> import granvisc as gv
 >>> mix = gv.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
 >>> r = gv.shear_viscosity(mix, thermostat="driven", cumulants=True)
+>>> r = gv.shear_viscosity(mix, sonine="auto", rtol=1e-4)   # r.sonine, r.truncation_error
 """
 
 from . import contact, status
