@@ -782,8 +782,9 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven
 # pair cores (the same generated tau_pair/tau_self, Numba-compiled), the sN x sN matrix of sonine_matrix,
 # row equilibration and Gaussian elimination with partial pivoting, order after order (auto: stopping
 # at the first converged order).  The parts that do not depend on the order (the c_i corrections of the
-# leading block, the right-hand side with Lambda~^p, the transfer terms of (50)) are computed vectorized
-# (NumPy) and passed in.  Both engines give the same numbers to rounding (tests/test_sonine_api.py).
+# leading block, the right-hand side with Lambda~^p, the transfer terms of (50) and (36)) are computed once
+# per point, in the same kernel, from the same generated functions.  Both engines give the same numbers to
+# rounding (tests/test_sonine_api.py).
 _NB = {}
 
 
@@ -799,7 +800,8 @@ def _numba_kernel():
     here = Path(__file__).parent
     cache = here / "__pycache__"
     h = hashlib.sha256()
-    for p in (Path(__file__), here / "_generated" / "sonine.py"):
+    for p in (Path(__file__), here / "_generated" / "sonine.py", here / "_generated" / "sonine_enskog.py",
+              here / "_generated" / "pairs.py"):
         h.update(p.read_bytes())
     marker = cache / "granvisc-sonine-kernel.sha256"
     try:  # Numba checks a cached function against its own file only; tau_pair is inlined from _generated
@@ -814,17 +816,56 @@ def _numba_kernel():
     opts = dict(cache=True, nogil=True, error_model="numpy")
     tau_pair = numba.njit(**opts)(_S.tau_pair)
     tau_self = numba.njit(**opts)(_S.tau_self)
+    first_slot = numba.njit(**opts)(_P.tau_first_slot_pair)
+    second_slot = numba.njit(**opts)(_P.tau_second_slot_pair)
+    lam_p = numba.njit(**opts)(_E.lambda_sonine)
+    coll_pair = numba.njit(**opts)(_P.collisional_viscosity_pair)
+    press_pair = numba.njit(**opts)(_P.pressure_pair)
     norms = np.array(_S.norms(), dtype=float)
     dil = np.array(_S.dilation(), dtype=float).reshape(NMAX, NMAX)
     NM = NMAX
 
     @numba.njit(parallel=True, **opts)
-    def kernel(b, w, alpha, m, c00, zeta, kappa, rhs, x, gamma, nu_ref, dens, kco, bulk, n_lo, n_hi, auto, rtol,
-               etai, order, error, unconv, singular):
+    def kernel(b, w, alpha, m, sig, chi, c, x, gamma, zeta, kappa, nu_ref, dens, cumulants, level, n_lo, n_hi, auto,
+               rtol, etai, order, error, unconv, singular, p_star, eta_c):
         P, s = b.shape
         for p in numba.prange(P):
             S = s * NM
             M = np.zeros((s, NM, s, NM))
+            c00 = np.zeros((s, s))
+            rhs = np.zeros((s, NM))
+            kco = np.zeros(s)
+            bulk = 0.0
+            p_c = 0.0
+            for i in range(s):
+                rhs[i, 0] = 1.0 / gamma[p, i]
+                for j in range(s):
+                    a = alpha[p, i, j]
+                    mji = m[p, j] / (m[p, i] + m[p, j])
+                    if cumulants:  # the c_i terms of (C7)-(C8) in the leading block (sonine_matrix)
+                        if i == j:
+                            f1 = first_slot(b[p, i], b[p, i], 0.5, a)
+                            f2 = second_slot(b[p, i], b[p, i], 0.5, a)
+                            c00[i, i] += w[p, i, i] * (f1[1] + f1[2] + f2[1] + f2[2]) * c[p, i]
+                        else:
+                            f1 = first_slot(b[p, i], b[p, j], mji, a)
+                            f2 = second_slot(b[p, i], b[p, j], mji, a)
+                            c00[i, i] += w[p, i, j] * f1[2] * c[p, j]
+                            c00[i, j] += w[p, i, j] * f2[1] * c[p, i]
+                    if dens[p] > 0.0:
+                        lam = lam_p(b[p, i], b[p, j], mji, a)  # (B7) on V_xV_yS_p: - sum_j Lambda~^p_ij
+                        f = dens[p] * x[p, j] * sig[p, i, j] ** 3 * chi[p, i, j] / gamma[p, i]
+                        for u in range(NM):
+                            rhs[i, u] -= f * lam[u]
+                        if level >= 2:  # (50), (36): the N-independent parts (_transfer_terms)
+                            ki, kj, k0, kci, kcj = coll_pair(b[p, i], b[p, j], mji, a)
+                            pre = chi[p, i, j] * sig[p, i, j] ** 3 * (1.0 + a)
+                            kco[i] += pre * x[p, j] * ki
+                            kco[j] += pre * x[p, i] * kj
+                            bulk += (pre * m[p, i] * mji * sig[p, i, j] * x[p, i] * x[p, j]
+                                     * (k0 + kci * c[p, i] + kcj * c[p, j]))
+                            p_c += dens[p] * pre * m[p, i] * mji * x[p, i] * x[p, j] * press_pair(b[p, i], b[p, j], mji, a)
+            p_star[p] = 1.0 + p_c if level >= 2 else np.nan
             for i in range(s):
                 for j in range(s):
                     a = alpha[p, i, j]
@@ -843,7 +884,7 @@ def _numba_kernel():
                             M[i, u, i, v] += wij * t[u * NM + v]
                             M[i, u, j, v] += wij * t[NM * NM + u * NM + v]
                 for j in range(s):
-                    M[i, 0, j, 0] += c00[p, i, j]
+                    M[i, 0, j, 0] += c00[i, j]
                 xi = kappa[p] * zeta[p]
                 for u in range(NM):
                     M[i, u, i, u] += (2.0 * zeta[p] - 0.5 * xi) * norms[u]
@@ -859,7 +900,7 @@ def _numba_kernel():
                         for j in range(s):
                             for v in range(n):
                                 A[i * n + u, j * n + v] = M[i, u, j, v]
-                        r[i * n + u] = rhs[p, i, u]
+                        r[i * n + u] = rhs[i, u]
                 bad = False
                 for row in range(k):  # rows equilibrated
                     sc = 0.0
@@ -902,11 +943,16 @@ def _numba_kernel():
                     if bad or not np.isfinite(e):
                         bad = True
                     etai[p, i] = e
-                    val += e * (1.0 + dens[p] * kco[p, i])
-                val += dens[p] ** 2 * bulk[p] * nu_ref[p]
+                    val += e * (1.0 + dens[p] * kco[i])
+                ec = dens[p] ** 2 * bulk * nu_ref[p]
+                for i in range(s):
+                    ec += dens[p] * kco[i] * etai[p, i]
+                val += dens[p] ** 2 * bulk * nu_ref[p]
+                eta_c[p] = ec if level >= 2 else np.nan
                 order[p] = n
                 if bad:
                     singular[p] = True
+                    eta_c[p] = np.nan
                     for i in range(s):
                         etai[p, i] = np.nan
                     error[p] = np.nan
@@ -929,34 +975,6 @@ def _solve_orders_numba(m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
     w = x[:, None, :] * sig**2 * chi
     b = m / (2.0 * gamma)
-    c00 = np.zeros((P, s, s))
-    if cumulants:  # the c_i terms of (C7)-(C8) in the leading block, as sonine_matrix
-        for i in range(s):
-            for j in range(s):
-                a = alpha[:, i, j]
-                if i == j:
-                    f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, i], 0.5, a)
-                    f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, i], 0.5, a)
-                    c00[:, i, i] += w[:, i, i] * (f1[1] + f1[2] + f2[1] + f2[2]) * c[:, i]
-                    continue
-                mu_ji = m[:, j] / (m[:, i] + m[:, j])
-                f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, j], mu_ji, a)
-                f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, j], mu_ji, a)
-                c00[:, i, i] += w[:, i, j] * f1[2] * c[:, j]
-                c00[:, i, j] += w[:, i, j] * f2[1] * c[:, i]
-    rhs = np.zeros((P, s, NMAX))
-    rhs[:, :, 0] = 1.0 / gamma
-    if np.any(dens > 0):
-        for i in range(s):
-            for j in range(s):
-                mu_ji = m[:, j] / (m[:, i] + m[:, j])
-                lam = np.array(np.broadcast_arrays(*_E.lambda_sonine(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
-                               dtype=float).T
-                rhs[:, i, :] -= (dens * x[:, j] * sig[:, i, j] ** 3 * chi[:, i, j] / gamma[:, i])[:, None] * lam
-    if level >= 2:
-        kco, bulk, p_star = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens)
-    else:
-        kco, bulk, p_star = np.zeros((P, s)), np.zeros(P), np.full(P, np.nan)
     auto = sonine == "auto"
     n_hi = NMAX if auto else int(sonine)
     n_lo = 1 if auto else max(1, n_hi - 1)
@@ -965,9 +983,10 @@ def _solve_orders_numba(m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref
     error = np.full(P, np.nan)
     unconv = np.zeros(P, dtype=bool)
     singular = np.zeros(P, dtype=bool)
+    p_star = np.full(P, np.nan)
+    eta_c = np.full(P, np.nan)
     C = np.ascontiguousarray
-    _numba_kernel()(C(b), C(w), C(alpha), C(m), c00, C(zeta), C(kappa), rhs, C(x), C(gamma), C(nu_ref), C(dens),
-                    kco, bulk, n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0), etai, order, error, unconv,
-                    singular)
-    eta_c = dens * np.sum(kco * etai, axis=1) + dens**2 * bulk * nu_ref if level >= 2 else np.full(P, np.nan)
+    _numba_kernel()(C(b), C(w), C(alpha), C(m), C(sig), C(chi), C(c), C(x), C(gamma), C(zeta), C(kappa), C(nu_ref),
+                    C(dens), bool(cumulants), int(level), n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0),
+                    etai, order, error, unconv, singular, p_star, eta_c)
     return etai, eta_c, p_star, singular, order, error, unconv
