@@ -451,7 +451,9 @@ _atomic_write = atomic_write  # the name used before
 #: Name of the file that marks a directory as a results folder created (owned) by granvisc.
 MARKER = ".granvisc-results"
 _KEY_FILE = re.compile(r"^[0-9a-f]{8,64}\.(json|npz)$")
-_TMP_FILE = re.compile(r"^\.[0-9a-f]{8,64}\.(json|npz)\..*\.tmp$")
+#: temporary files of atomic_write in a results folder: of a block file, or of the marker (another
+#: writer claiming the same folder at this moment)
+_TMP_FILE = re.compile(r"^\.([0-9a-f]{8,64}\.(json|npz)|\.granvisc-results)\..*\.tmp$")
 
 
 class ResultStore:
@@ -553,16 +555,21 @@ class ResultStore:
         rest = {k: v for k, v in result.items() if k not in arrays}
         doc = {"result": rest, "meta": meta or {}}
         j, z = self._paths(key)
-        if not (self.directory / MARKER).is_file():  # removed by another sweep's cleanup: still ours
-            self.claim()
         if arrays:
             buf = io.BytesIO()
             np.savez(buf, __json__=np.array(json.dumps(doc)), **arrays)
-            atomic_write(z, buf.getvalue())
-            other = j
+            path, data, other = z, buf.getvalue(), j
         else:
-            atomic_write(j, json.dumps(doc, indent=1).encode())
-            other = z
+            path, data, other = j, json.dumps(doc, indent=1).encode(), z
+        for attempt in range(3):
+            if not (self.directory / MARKER).is_file():  # removed by another sweep's cleanup: still ours
+                self.claim()
+            try:
+                atomic_write(path, data)
+                break
+            except FileNotFoundError:  # the folder vanished between claim and write (another sweep's cleanup)
+                if attempt == 2:
+                    raise
         if other.is_file() and not other.is_symlink():  # a corrupt file of the other form would shadow this one
             try:
                 other.unlink()
