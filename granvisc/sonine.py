@@ -219,7 +219,7 @@ class SonineState:
     ----------
     gamma : (..., s) temperature ratios T_i/T; a : (..., s, K - 1) a_{i,2}..a_{i,K} (empty for K = 0);
     c : (..., s) c_i = 2 a_{i,2} of (43); zeta : (...) zeta* = zeta^(0)/nu; status : (...) int;
-    K : the order; mixture : the mixture; linear : the convention (see :func:`_kstate_eval`).
+    K : the order; mixture : the mixture; linear : the convention (see ``_kstate_eval``).
     """
 
     gamma: np.ndarray
@@ -229,7 +229,7 @@ class SonineState:
     status: np.ndarray
     K: int
     mixture: Mixture | None = field(default=None, repr=False)
-    #: False: the products-kept variant (``homogeneous_state_sonine(..., linear=False)``)
+    #: ``False``: the products-kept variant (``homogeneous_state_sonine(..., linear=False)``)
     linear: bool = True
 
 
@@ -381,11 +381,11 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K} (stage 4 of the Sonine-order issue).
 
     K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants
-    False/True; ``a = c/2``); K in 3..KMAX solves the moment equations of :func:`_kstate_eval` for
+    False/True; ``a = c/2``); K in 3..KMAX solves the moment equations of ``_kstate_eval`` for
     the temperature ratios (equal partial cooling rates, Newton in ln(T_i/T_s) from the K = 2 root,
     finite-difference Jacobian) and the a_{i,m} (linear at fixed ratios).  One species: no root.
 
-    ``linear=False`` keeps the products (K = 2, 3; :func:`_kstate_eval`); K = 2 then differs from the
+    ``linear=False`` keeps the products (K = 2, 3; ``_kstate_eval``); K = 2 then differs from the
     library's state (which is linear), so it is solved here as well.
     """
     if not isinstance(mixture, Mixture):
@@ -715,7 +715,7 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven
         homogeneous state with a_2..a_K (:func:`homogeneous_state_sonine`; see the module
         docstring for what enters the viscosity).
     rtol : float
-        Relative tolerance of ``sonine="auto"``, in (0, 1) (default :data:`SONINE_RTOL` = 1e-4).
+        Relative tolerance of ``sonine="auto"``, in (0, 1) (default ``SONINE_RTOL`` = 1e-4).
     state : Result or SonineState, optional
         A homogeneous state computed before for this mixture and ``cumulants``.
     level : {1, 2}
