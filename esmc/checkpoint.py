@@ -64,23 +64,49 @@ MARKER = ".esmc-made"
 
 
 def make_dir(directory: str) -> None:
-    """Create ``directory`` (and parents) for checkpoints, marked as esmc's, unless it exists."""
-    directory = os.fspath(directory)
+    """Create ``directory`` (and missing parents) for checkpoints, each level esmc creates marked as esmc's.
+
+    Every folder made here holds a :data:`MARKER` file, so that :func:`tidy_dir` can remove
+    exactly the levels esmc made (``--checkpoint a/b/x.npz`` with neither ``a`` nor ``a/b``
+    existing leaves nothing behind) and never a folder the user made.
+    """
+    directory = os.path.abspath(os.fspath(directory))
     if os.path.isdir(directory):
         return
-    os.makedirs(directory, exist_ok=True)
-    with open(os.path.join(directory, MARKER), "wb"):
-        pass
+    missing = []
+    d = directory
+    while not os.path.isdir(d):
+        missing.append(d)
+        parent = os.path.dirname(d)
+        if parent == d:
+            break
+        d = parent
+    for d in reversed(missing):  # outermost first
+        try:
+            os.mkdir(d)
+        except FileExistsError:  # made meanwhile by another run: not ours to mark
+            if not os.path.isdir(d):
+                raise
+            continue
+        with open(os.path.join(d, MARKER), "wb"):
+            pass
 
 
 def tidy_dir(directory: str) -> None:
-    """Remove ``directory`` if esmc made it (:data:`MARKER`) and nothing else is left in it."""
-    try:
-        if sorted(os.listdir(directory)) == [MARKER]:
-            os.unlink(os.path.join(directory, MARKER))
-            os.rmdir(directory)
-    except OSError:  # gone, not ours, or another run wrote into it meanwhile
-        pass
+    """Remove ``directory`` if esmc made it (:data:`MARKER`) and nothing else is left in it; then its parents alike."""
+    d = os.path.abspath(os.fspath(directory))
+    while True:
+        try:
+            if sorted(os.listdir(d)) != [MARKER]:
+                return
+            os.unlink(os.path.join(d, MARKER))
+            os.rmdir(d)
+        except OSError:  # gone, not ours, or another run wrote into it meanwhile
+            return
+        parent = os.path.dirname(d)
+        if parent == d:
+            return
+        d = parent
 
 
 def remove(path: str) -> None:
