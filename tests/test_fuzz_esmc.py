@@ -500,13 +500,10 @@ def test_fuzz_signals_then_resume_many(plan, reference, tmp_path):  # 24 cases (
 
 
 # ------------------------------------------------------------ two writers
-def test_fuzz_two_runs_on_one_output(tmp_path):  # 1 case (2 processes)
-    out = str(tmp_path / "r.npz")
-    run = list(SIGRUN)
-    run[run.index("--duration") + 1] = "100"
-    args = [sys.executable, "-m", "esmc", *run, "--out", out]
+def _run_together(args, n):
+    """Start ``n`` copies of ``args`` at once; ``[(returncode, stderr), ...]`` (each killed after 300 s)."""
     procs = [subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
-             for _ in range(2)]
+             for _ in range(n)]
     results = []
     for p in procs:
         try:
@@ -516,6 +513,14 @@ def test_fuzz_two_runs_on_one_output(tmp_path):  # 1 case (2 processes)
                 p.kill()
                 p.communicate(timeout=30)
         results.append((p.returncode, err))
+    return results
+
+def test_fuzz_two_runs_on_one_output(tmp_path):  # 1 case (2 processes)
+    out = str(tmp_path / "r.npz")
+    run = list(SIGRUN)
+    run[run.index("--duration") + 1] = "100"
+    args = [sys.executable, "-m", "esmc", *run, "--out", out]
+    results = _run_together(args, 2)
     codes = sorted(rc for rc, _ in results)
     assert codes == [0, 2], results
     err = next(e for rc, e in results if rc == 2)
@@ -529,17 +534,7 @@ def test_fuzz_two_sweeps_on_one_output(tmp_path):  # 1 case (2 processes)
     args = [sys.executable, "-m", "esmc", "sweep", "--masses", "1", "--phi", "0.2", "--param", "alpha=0.7,0.9",
             "--particles", "300", "--replicas", "2", "--duration", "40", "--no-theory", "--no-progress",
             "--workers", "1", "--out", out]
-    procs = [subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
-             for _ in range(2)]
-    results = []
-    for p in procs:
-        try:
-            _, err = p.communicate(timeout=300)
-        finally:
-            if p.poll() is None:
-                p.kill()
-                p.communicate(timeout=30)
-        results.append((p.returncode, err))
+    results = _run_together(args, 2)
     for rc, err in results:
         assert "Traceback" not in err, err
         assert rc == 0 or (rc == 2 and "being written by another esmc process" in err), results
