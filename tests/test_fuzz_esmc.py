@@ -515,6 +515,7 @@ def _run_together(args, n):
         results.append((p.returncode, err))
     return results
 
+
 def test_fuzz_two_runs_on_one_output(tmp_path):  # 1 case (2 processes)
     out = str(tmp_path / "r.npz")
     run = list(SIGRUN)
