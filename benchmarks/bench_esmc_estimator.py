@@ -25,6 +25,7 @@ Usage::
     python benchmarks/bench_esmc_estimator.py systematics
     python benchmarks/bench_esmc_estimator.py curve [--system fig5] --reference ref.json [--json curve.json]
     python benchmarks/bench_esmc_estimator.py curve --system dilute [--json curve.json]   # against the exact value
+    python benchmarks/bench_esmc_estimator.py curve --reference ref.json --grid 20000:8:100 --seeds 40
 
 ``--scale`` multiplies every run length (0.25 for a quick look).
 """
@@ -167,6 +168,8 @@ def main():
     ap.add_argument("--reference", default=None, help="curve: the JSON written by the reference part")
     ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("--system", choices=sorted(SYSTEMS), default="fig5")
+    ap.add_argument("--grid", default=None,
+                    help="curve: the runs as N:R:duration,... (default: the GRID of this script)")
     args = ap.parse_args()
     global SYSTEM
     SYSTEM = args.system
@@ -177,7 +180,10 @@ def main():
     else:
         if not args.reference and SYSTEM != "dilute":
             ap.error("curve needs --reference (a long-run reference JSON) unless --system dilute")
-        curve(args.reference, args.seeds, args.json)
+        grid = None
+        if args.grid:
+            grid = [tuple(int(float(v)) for v in item.split(":")) for item in args.grid.split(",")]
+        curve(args.reference, args.seeds, args.json, grid)
 
 
 if __name__ == "__main__":

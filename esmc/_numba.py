@@ -40,10 +40,11 @@ threading
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import os
 
 import numba
+
+from runkit.numba_cache import drop_stale_cache
 
 CACHE = os.environ.get("ESMC_NUMBA_CACHE", "1") != "0"
 
@@ -55,30 +56,8 @@ KERNEL_MODULES = ("_numba.py", "advance.py", "collide.py", "measure.py", "rng.py
 def _drop_stale_cache() -> None:
     """Remove esmc's numba cache files if a kernel module's source changed since they were written."""
     here = os.path.dirname(os.path.abspath(__file__))
-    digest = hashlib.sha256()
-    for name in sorted(KERNEL_MODULES):
-        with open(os.path.join(here, name), "rb") as fh:
-            digest.update(name.encode() + b"\0" + fh.read())
-    stamp = digest.hexdigest()
-    cache = os.path.join(here, "__pycache__")
-    marker = os.path.join(cache, "esmc-kernels.sha256")
-    try:
-        with open(marker) as fh:
-            if fh.read().strip() == stamp:
-                return
-    except OSError:
-        pass
-    try:
-        os.makedirs(cache, exist_ok=True)
-        for name in os.listdir(cache):
-            if name.endswith((".nbi", ".nbc")):
-                os.unlink(os.path.join(cache, name))
-        tmp = f"{marker}.{os.getpid()}"
-        with open(tmp, "w") as fh:
-            fh.write(stamp + "\n")
-        os.replace(tmp, marker)
-    except OSError:  # read-only install: numba then caches elsewhere or not at all
-        pass
+    drop_stale_cache([os.path.join(here, name) for name in sorted(KERNEL_MODULES)],
+                     [os.path.join(here, "__pycache__")], os.path.join(here, "__pycache__", "esmc-kernels.sha256"))
 
 
 if CACHE:

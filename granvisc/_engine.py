@@ -42,25 +42,13 @@ def _drop_stale_cache() -> None:
     kernel inlines the generated pair functions, so a regenerated ``pairs.py``
     would otherwise leave stale machine code in the cache.
     """
-    import hashlib
+    from runkit.numba_cache import drop_stale_cache
 
     here = Path(__file__).parent
-    h = hashlib.sha256()
-    for p in (_KERNEL_FILE, here / "_generated" / "pairs.py", here / "_generated" / "monodisperse.py",
-              here / "_generated" / "fast.py", Path(__file__)):
-        h.update(p.read_bytes())
-    cache = here / "__pycache__"
-    marker = cache / "granvisc-kernel.sha256"
-    try:
-        if marker.exists() and marker.read_text() == h.hexdigest():
-            return
-        cache.mkdir(exist_ok=True)
-        for f in list(cache.iterdir()) + list((here / "_generated" / "__pycache__").glob("*")):
-            if f.suffix in (".nbi", ".nbc"):
-                f.unlink()
-        marker.write_text(h.hexdigest())
-    except OSError:  # read-only installation: numba then caches elsewhere or not at all
-        pass
+    sources = (_KERNEL_FILE, here / "_generated" / "pairs.py", here / "_generated" / "monodisperse.py",
+               here / "_generated" / "fast.py", Path(__file__))
+    drop_stale_cache(sources, [here / "__pycache__", here / "_generated" / "__pycache__"],
+                     here / "__pycache__" / "granvisc-kernel.sha256")
 
 
 def _numba_jit(fn=None, **options):

@@ -40,20 +40,22 @@ import hashlib
 import importlib
 import io
 import json
-import math
 import os
 import re
 import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 import warnings
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Iterable
 
 import numpy as np
+
+from runkit.canonical import canonical
+from runkit.files import (OutputError, atomic_write, check_output_file, existing_ancestor, makedirs,  # noqa: F401
+                          output_target, probe_directory)
 
 __all__ = [
     "Task",
@@ -97,34 +99,6 @@ class SchedulerUnreachable(ValueError):
 
 
 # ------------------------------------------------------------------- keys
-def canonical(obj):
-    """A JSON-ready, order-independent form of ``obj`` (dict keys sorted, numpy scalars/arrays to Python).
-
-    Floats are kept as Python floats (their JSON text is the shortest repr, which
-    round-trips exactly), so equal parameters give equal keys.
-    """
-    if isinstance(obj, dict):
-        return {str(k): canonical(obj[k]) for k in sorted(obj, key=str)}
-    if isinstance(obj, (list, tuple)):
-        return [canonical(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return canonical(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        v = float(obj)
-        if v == 0.0:
-            return 0.0  # -0.0 and 0.0 are the same parameter
-        if not math.isfinite(v):
-            return repr(v)
-        return v
-    if obj is None or isinstance(obj, str):
-        return obj
-    raise TypeError(f"cannot hash a {type(obj).__name__} into a sweep key: {obj!r}")
-
-
 def key_of(obj, length: int = 20) -> str:
     """Hex SHA-256 of the canonical JSON of ``obj`` (first ``length`` digits)."""
     text = json.dumps({"store": STORE_VERSION, "item": canonical(obj)}, sort_keys=True, separators=(",", ":"))
@@ -305,10 +279,6 @@ def _pool_init(threads, parent_pid=None):
 
 
 # ------------------------------------------------------------------ files
-class OutputError(ValueError):
-    """An output path that cannot or must not be written (the message names it and says why)."""
-
-
 class Interrupted(KeyboardInterrupt):
     """A sweep stopped by SIGINT (Ctrl-C) or SIGTERM; ``signum`` says which.  Finished blocks are kept."""
 
@@ -317,133 +287,14 @@ class Interrupted(KeyboardInterrupt):
         self.signum = signum
 
 
-def _umask() -> int:
-    """The process umask (read without changing it where /proc allows; else set and restored at once)."""
-    try:
-        with open("/proc/self/status") as fh:
-            for line in fh:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except (OSError, ValueError):
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def output_target(path, label: str = "output") -> Path:
-    """The regular file that writing ``path`` replaces: ``path`` itself, or a symlink's final target.
-
-    Raises
-    ------
-    OutputError
-        If ``path`` (or the symlink's target) exists and is a directory, a device, a FIFO
-        or a socket: such a thing is never replaced by a file.
-    """
-    p = Path(path)
-    if p.is_symlink():
-        p = Path(os.path.realpath(p))  # write through the link (a dangling link: create its target)
-    if p.exists() and not p.is_file():
-        what = "a directory" if p.is_dir() else "not a regular file (a device, FIFO or socket)"
-        shown = f"{path} (-> {p})" if str(p) != str(path) else str(path)
-        raise OutputError(f"{label} {shown} is {what}; refusing to replace it with a file")
-    return p
-
-
-def _existing_ancestor(p: Path) -> Path:
-    q = p
-    while not q.exists() and not q.is_symlink():
-        if q.parent == q:
-            break
-        q = q.parent
-    return q
-
-
-def _probe_directory(d: Path, label: str, shown) -> None:
-    """Raise OutputError unless a file can be created (and removed) in the existing directory ``d``."""
-    if not d.is_dir():
-        raise OutputError(f"{label} {shown}: {d} is not a directory")
-    try:
-        fd, tmp = tempfile.mkstemp(dir=d, prefix=".granvisc-probe-", suffix=".tmp")
-    except OSError as exc:
-        raise OutputError(f"{label} {shown}: cannot create files in {d}: {exc.strerror or exc}") from None
-    os.close(fd)
-    try:
-        os.unlink(tmp)
-    except OSError:  # pragma: no cover - created a moment ago
-        pass
-
-
-def _makedirs(d: Path) -> None:
-    """``mkdir -p`` that survives a concurrent remove of the same folder (another sweep's cleanup)."""
-    for _ in range(20):
-        try:
-            d.mkdir(parents=True, exist_ok=True)
-            return
-        except FileExistsError:  # it existed at mkdir and was gone at the re-check: try again
-            if d.exists() and not d.is_dir():
-                raise OutputError(f"{d} exists and is not a directory") from None
-            time.sleep(0.005)
-    d.mkdir(parents=True, exist_ok=True)
-
-
-def check_output_file(path, label: str = "output") -> Path:
-    """Check, before any work, that ``path`` can be written as a file; returns the file that will be replaced.
-
-    The path must be a new name or a regular file (or a symlink to one); its nearest
-    existing ancestor must be a directory in which a file can be created.
-
-    Raises
-    ------
-    OutputError
-        Naming ``label``, the path and the reason.
-    """
-    target = output_target(path, label)
-    _probe_directory(_existing_ancestor(target.parent), label, path)
-    return target
-
-
 def check_output_dir(path, label: str = "results folder") -> Path:
     """Check, before any work, that ``path`` can serve as a results folder (see :meth:`ResultStore.claim`)."""
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise OutputError(f"{label} {path} exists and is not a directory")
     ResultStore(p).check_owner()
-    _probe_directory(p if p.is_dir() else _existing_ancestor(p), label, path)
+    probe_directory(p if p.is_dir() else existing_ancestor(p), label, path)
     return p
-
-
-def atomic_write(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically; the one writer of every file the package produces.
-
-    A temporary file in the target's directory is written, flushed and fsynced, given
-    the mode a normal new file would get (``0o666 & ~umask``, or the mode of the file it
-    replaces) and renamed over the target (:func:`os.replace`); on any failure it is
-    removed and the target is untouched.  A symlink is written through (its target is
-    replaced, the link kept); a directory, device, FIFO or socket is refused
-    (:class:`OutputError`).  Missing parent directories are created.  Returns the file written.
-    """
-    target = output_target(path)
-    _makedirs(target.parent)
-    try:
-        mode = target.stat().st_mode & 0o7777
-    except FileNotFoundError:
-        mode = 0o666 & ~_umask()
-    fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fchmod(fh.fileno(), mode)
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return target
 
 
 _atomic_write = atomic_write  # the name used before
@@ -502,7 +353,7 @@ class ResultStore:
         """Create the directory (and parents) and mark it as the store's, after :meth:`check_owner`."""
         self.check_owner()
         try:
-            _makedirs(self.directory)
+            makedirs(self.directory)
             if not (self.directory / MARKER).is_file():
                 atomic_write(self.directory / MARKER, b"granvisc results folder: per-block sweep results; "
                                                       b"safe to delete\n")
