@@ -9,7 +9,6 @@ import sys
 import time
 
 from . import _manifest
-from . import _sonine_manifest
 
 
 def main(argv=None) -> int:
@@ -20,25 +19,21 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.check:
         problems = _manifest.check()
-        problems += _sonine_manifest.check()  # the Sonine-order modules have their own manifest
         for p in problems:
             print(p, file=sys.stderr)
         if not problems:
-            print(f"generated code is current ({len(_manifest.TARGETS) + len(_sonine_manifest.TARGETS)} files)")
+            print(f"generated code is current ({len(_manifest.TARGETS)} files)")
         return 1 if problems else 0
     from . import codegen
-    from . import sonine_codegen
 
     t = time.perf_counter()
     if args.verify:
         bad = codegen.verify()
-        bad += sonine_codegen.verify()
         for name in bad:
             print(f"granvisc/_generated/{name}: differs from a fresh derivation", file=sys.stderr)
         print(f"verified in {time.perf_counter() - t:.1f} s")
         return 1 if bad else 0
     changed = codegen.write()
-    changed += sonine_codegen.write()
     print(f"derived and rendered in {time.perf_counter() - t:.1f} s; "
           + (f"rewrote {', '.join(changed)}" if changed else "nothing changed"))
     return 0

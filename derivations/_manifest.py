@@ -15,7 +15,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 OUT_DIR = ROOT / "granvisc" / "_generated"
 
-#: derivation sources whose content determines the generated code
+#: derivation sources whose content determines the generated code (one list for every generated module)
 SOURCES = (
     "symbols.py",
     "angular.py",
@@ -24,11 +24,15 @@ SOURCES = (
     "homogeneous.py",
     "viscosity.py",
     "monodisperse.py",
+    "sonine.py",
+    "sonine_enskog.py",
     "codegen.py",
+    "emit_kernel.py",
+    "emit_sonine.py",
     "_manifest.py",
 )
 
-#: generated modules (relative to OUT_DIR)
+#: generated modules (relative to OUT_DIR): the first-Sonine kernel's and the Sonine-order ones
 TARGETS = (
     "pairs.py",
     "pairs_mp.py",
@@ -36,6 +40,10 @@ TARGETS = (
     "fast_mp.py",
     "monodisperse.py",
     "monodisperse_mp.py",
+    "sonine.py",
+    "sonine_mp.py",
+    "sonine_enskog.py",
+    "sonine_enskog_mp.py",
 )
 
 HEADER_RE = re.compile(r"^# (inputs|content)-sha256: ([0-9a-f]{64})$", re.M)

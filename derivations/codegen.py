@@ -1,14 +1,22 @@
-"""Write the numeric modules of ``granvisc/_generated`` from the derivations.
+"""Write the numeric modules of ``granvisc/_generated`` from the derivations: the one code generator.
 
 Each generated function is a straight-line translation of derived SymPy
 expressions after common-subexpression elimination.  Two renderings of the same
 expressions are written:
 
-* ``<name>.py`` - floats, ``math.sqrt``; plain Python that Numba compiles in
-  nopython mode (the library's kernels) and that also runs as is;
+* ``<name>.py`` - floats; plain Python that Numba compiles in nopython mode (the
+  library's kernels) and that also runs as is (``math`` functions), or that NumPy
+  evaluates on arrays (``numpy`` functions, the Sonine-order modules);
 * ``<name>_mp.py`` - the same statements with exact rational constants for
   ``mpmath`` (the tests evaluate it at 50 digits to measure the float code's
   rounding error).
+
+What is emitted is listed in :data:`MODULES`: the first-Sonine modules
+(:mod:`derivations.emit_kernel`) and the Sonine-order modules
+(:mod:`derivations.emit_sonine`).  Every generated function carries the names of
+its outputs (:attr:`Function.names`), written into the module as ``OUTPUTS``
+(function name -> output names, in return order); the kernels unpack by those
+names (``tests/test_kernel_names.py`` ties them).
 
 Half-integer powers are rewritten as integer powers of square roots computed
 once at the top of the function (``sqrt`` is far cheaper than ``pow``).  A file
@@ -20,19 +28,16 @@ body, which ``python -m derivations --check`` verifies without SymPy.
 from __future__ import annotations
 
 import inspect
-import os
-import tempfile
 import textwrap
 from dataclasses import dataclass
+from typing import Callable
 
 import sympy as sp
 from sympy.printing.pycode import MpmathPrinter, PythonCodePrinter
 
+from runkit.files import atomic_write_text
+
 from . import _manifest as M
-from . import homogeneous as H
-from . import monodisperse as Mo
-from . import viscosity as V
-from .symbols import alpha, b1, b2, mu
 
 
 @dataclass
@@ -47,6 +52,22 @@ class Function:
     prelude: tuple = ()
     #: the derived expressions before any rewriting (None: ``outputs`` are those)
     source: tuple = None
+    #: a name (a Python identifier) for each output, in return order
+    names: tuple = ()
+
+
+@dataclass
+class Module:
+    """One generated module (and its ``_mp`` twin)."""
+
+    stem: str
+    doc: str
+    #: () -> list of :class:`Function` (runs the derivations)
+    make: Callable
+    #: where the floats' ``pi`` and ``sqrt`` come from: "math" (scalars, Numba) or "numpy" (arrays)
+    backend: str = "math"
+    #: () -> text of module-level constants written before the functions ("" for none)
+    constants: Callable = lambda: ""
 
 
 # -------------------------------------------------------------------- printing
@@ -106,95 +127,6 @@ def _sqrt_atoms(exprs, given=()):
     return out, [(sym, base) for base, sym in table.items()]
 
 
-A_SYM = sp.Symbol("A", positive=True)  # A = mu_ji (1 + alpha_ij), the momentum-transfer factor of (3)
-
-
-DELTA = sp.Symbol("delta", positive=True)  # 1 - alpha_ij
-D_SYM = sp.Symbol("D", real=True)  # D_ij = mu_ij b_j - mu_ji b_i, zero at equal temperatures
-MU_IJ = sp.Symbol("mu_ij", positive=True)  # m_i/(m_i+m_j), passed in: 1 - mu_ji loses digits when mu_ji -> 1
-RB = {b1: sp.Symbol("rb_i", positive=True), b2: sp.Symbol("rb_j", positive=True),
-      b1 + b2: sp.Symbol("rb_ij", positive=True)}
-
-
-def _mu_ij(e):
-    """Write 1 - mu_ji as the symbol mu_ij (the caller computes it without subtraction)."""
-    return sp.sympify(e).subs(1 - mu, MU_IJ).subs(mu - 1, -MU_IJ)
-
-
-RB_SELF = {b1: sp.Symbol("rb", positive=True)}
-
-
-def _roots(e, self_collision=False):
-    """Half-integer powers of b_i, b_j, b_i + b_j as powers of the caller's square roots."""
-    out, extra = _sqrt_atoms([sp.factor(e)], list((RB_SELF if self_collision else RB).items()))
-    assert all(b.is_number for _, b in extra), extra
-    return out[0].xreplace({sym: sp.sqrt(base) for sym, base in extra})
-
-
-def vanishes_in_limit(expr, self_collision=False):
-    """True if the expression is zero at alpha = 1 and equal temperatures (b_j = mu_ji b_i / mu_ij)."""
-    e = sp.sympify(expr).subs(alpha, 1)
-    if not self_collision:
-        e = e.subs(b2, mu * b1 / (1 - mu))
-    return sp.simplify(e) == 0
-
-
-def stable(expr, self_collision=False):
-    """A pair result with every factor that vanishes in the elastic, equal-temperature limit rewritten.
-
-    At alpha = 1 and T_i = T_j the Maxwellian is exact, so the c = 0 parts of the
-    cooling rate and of the cumulant equation vanish there, and in the variables
-    (b_i, b_j, alpha) they are differences of nearly equal terms near that limit.
-    Such a factor is rewritten as a polynomial in delta = 1 - alpha and
-    D = mu_ij b_j - mu_ji b_i (both computed without cancellation by the caller):
-    its constant term vanishes identically, so nothing cancels.  Mathematically the
-    identity (checked in tests/test_stability.py against the plain form at 50 digits).
-    """
-    sqpi = sp.Symbol("sqrt_pi", positive=True)
-    num0, den0 = sp.fraction(sp.together(_roots(expr, self_collision).subs(sp.sqrt(sp.pi), sqpi)))
-    coeff, factors = sp.factor_list(num0, *sorted(num0.free_symbols, key=str))
-    out = coeff / _mu_ij(sp.factor(den0))
-    for f, k in factors:
-        if not vanishes_in_limit(f, self_collision):
-            out *= _mu_ij(f) ** k
-            continue
-        g = f.subs(alpha, 1 - DELTA)
-        if not self_collision:
-            g = g.subs(b2, (D_SYM + mu * b1) / (1 - mu))
-        g = sp.together(g)
-        num, den = sp.fraction(g)
-        poly = sp.Poly(sp.expand(num), D_SYM, DELTA)
-        assert poly.coeff_monomial(1) == 0, "the limit term must vanish identically"
-        terms = sp.S.Zero
-        for (p, q), cf in poly.terms():
-            terms += _mu_ij(sp.factor(cf)) * D_SYM**p * DELTA**q
-        out *= (terms / _mu_ij(sp.factor(den))) ** k
-    return out.subs(sqpi, sp.sqrt(sp.pi))
-
-
-def compact(expr, self_collision=False):
-    """Rewrite a pair result as a Horner polynomial in A = mu_ji (1 + alpha) over a monomial denominator.
-
-    The collision rule (3) enters every collision integral only through A, so
-    the results are polynomials in A whose coefficients depend on b_i, b_j alone
-    (factored here); the prefactors that carry mu_ji separately stay outside.
-    Mathematically the identity; numerically fewer operations than the expanded form.
-    """
-    sub = {alpha: 2 * A_SYM - 1} if self_collision else {alpha: A_SYM / mu - 1}
-    e = sp.factor(sp.sympify(expr).subs(sub))
-    if e == 0:
-        return e
-    num, den = sp.fraction(sp.together(e))
-    num = sp.expand(num)
-    # keep factors free of A (and mu) outside the polynomial
-    poly = sp.Poly(num, A_SYM)
-    coeffs = [sp.factor(c) for c in poly.all_coeffs()]
-    horner = sp.S.Zero
-    for c in coeffs:
-        horner = horner * A_SYM + c
-    return _mu_ij(horner / den)
-
-
 def render(fn: Function, printer) -> str:
     root_syms = [(base, sp.Symbol(py, positive=True)) for base, py in fn.roots]
     outs, sqrts = _sqrt_atoms(fn.outputs, root_syms)
@@ -216,245 +148,81 @@ def render(fn: Function, printer) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _outputs_table(fns) -> str:
+    """The module's ``OUTPUTS`` constant: function name -> the names of its outputs, in return order."""
+    for f in fns:
+        if len(f.names) != len(f.outputs) or not all(n.isidentifier() for n in f.names):
+            raise AssertionError(f"{f.name}: need one identifier per output, got {f.names} for {len(f.outputs)}")
+        if len(set(f.names)) != len(f.names):
+            raise AssertionError(f"{f.name}: output names repeat: {f.names}")
+    rows = []
+    for f in fns:
+        names = textwrap.fill(", ".join(repr(n) for n in f.names) + ("," if len(f.names) == 1 else ""), 100,
+                              initial_indent=" " * 8, subsequent_indent=" " * 8, break_on_hyphens=False)
+        rows.append(f"    {f.name!r}: (\n{names}\n    ),")
+    return "#: output names of every function, in return order\nOUTPUTS = {\n" + "\n".join(rows) + "\n}\n"
+
+
 # ----------------------------------------------------------------- what to emit
-PAIR_ARGS = ((b1, "b_i"), (b2, "b_j"), (mu, "mu_ji"), (alpha, "alpha"))
-PAIR_ARG_DOC = """
-    Parameters
-    ----------
-    b_i, b_j : float
-        Gaussian widths :math:`b = m/(2T)` of species i and j [1/velocity^2].
-    mu_ji : float
-        :math:`\\\\mu_{ji} = m_j/(m_i+m_j)` [-].
-    alpha : float
-        Restitution coefficient :math:`\\\\alpha_{ij}` [-]."""
+def modules() -> list:
+    """Every generated module (imports the derivations)."""
+    from . import emit_kernel as K
+    from . import emit_sonine as S
 
-
-def _nonzero_check(name, coeffs, which):
-    for k in which:
-        if sp.simplify(coeffs[k]) != 0:
-            raise AssertionError(f"{name}: expected cumulant coefficient {k} to vanish, got {coeffs[k]}")
-
-
-def pair_functions():
-    lam = V.lambda_pair()
-    _nonzero_check("lambda_pair", lam, (1, 2))  # (C6): no c_i appears
-    pres = V.pressure_pair()
-    _nonzero_check("pressure_pair", pres, (1, 2))  # (36): second moments only
-    ec = V.collisional_viscosity_pair()
-    for key in ("eta_i", "eta_j"):
-        _nonzero_check(f"collisional_viscosity_pair[{key}]", ec[key], (1, 2))
-    triple = "(value at c = 0, coefficient of c_i, coefficient of c_j)"
     return [
-        Function(
-            "cooling_rate_pair",
-            PAIR_ARGS,
-            H.cooling_rate_pair(),
-            f"Pair term of the partial cooling rate zeta_i per n_j sigma_ij^2 chi_ij.\n\n"
-            f"    zeta_i = sum_j n_j sigma_ij^2 chi_ij [z0 + z_i c_i + z_j c_j]; from (35), derived in\n"
-            f"    derivations.homogeneous.cooling_rate_pair.\n{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
-        ),
-        Function(
-            "cumulant_equation_pair",
-            PAIR_ARGS,
-            H.cumulant_equation_pair(),
-            f"Pair term of the cumulant equation of species i per n_j sigma_ij^2 chi_ij.\n\n"
-            f"    0 = sum_j n_j sigma_ij^2 chi_ij [e0 + e_i c_i + e_j c_j]; the fourth moment of (35),\n"
-            f"    linearised (derivations.homogeneous.cumulant_equation_pair).\n{PAIR_ARG_DOC}\n\n"
-            f"    Returns\n    -------\n    {triple}",
-        ),
-        Function(
-            "tau_first_slot_pair",
-            PAIR_ARGS,
-            V.tau_first_slot_pair(),
-            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[h_i, f_j] per n_j sigma_ij^2 chi_ij (part of tau_ii, (47), (C7)).\n"
-            f"{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
-        ),
-        Function(
-            "tau_second_slot_pair",
-            PAIR_ARGS,
-            V.tau_second_slot_pair(),
-            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[f_i, h_j] per n_j sigma_ij^2 chi_ij (tau_ij (48), (C8); for\n"
-            f"    j = i the rest of the self part of tau_ii).\n{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
-        ),
-        Function(
-            "lambda_pair",
-            PAIR_ARGS,
-            (lam[0],),
-            f"T_i * Lambda~_ij per n_j sigma_ij^3 chi_ij ((49), (C6)); independent of the cumulants.\n{PAIR_ARG_DOC}",
-        ),
-        Function(
-            "pressure_pair",
-            PAIR_ARGS,
-            (pres[0],),
-            f"Collisional pressure of the pair per m_i mu_ji (1+alpha_ij) chi_ij sigma_ij^3 n_i n_j ((22), (36)).\n"
-            f"{PAIR_ARG_DOC}",
-        ),
-        Function(
-            "collisional_viscosity_pair",
-            PAIR_ARGS,
-            (ec["eta_i"][0], ec["eta_j"][0]) + tuple(ec["bulk"]),
-            f"Pair terms of eta^c from (22) to first order in the shear rate ((42), (50)).\n{PAIR_ARG_DOC}\n\n"
-            f"    Returns\n    -------\n"
-            f"    (k_i, k_j, bulk0, bulk_i, bulk_j):\n"
-            f"    eta^c = sum_ij chi_ij sigma_ij^3 (1+alpha_ij) [n_j k_i eta^k_i + n_i k_j eta^k_j\n"
-            f"            + m_i mu_ji sigma_ij n_i n_j (bulk0 + bulk_i c_i + bulk_j c_j)]",
-        ),
+        Module("pairs", "Pair collision integrals of the homogeneous state and of the shear viscosity.",
+               K.pair_functions),
+        Module("fast", "Combined pair functions used by the kernel (same integrals, shared subexpressions).",
+               K.fast_functions),
+        Module("monodisperse", "Closed forms for one species (reduced units (60)-(61)).", K.monodisperse_functions),
+        Module("sonine", S.MODULE_DOC, S.sonine_functions, "numpy", S.sonine_constants),
+        Module("sonine_enskog", S.ENSKOG_DOC, S.enskog_functions, "numpy", S.enskog_constants),
     ]
 
 
-SELF_ARGS = ((b1, "b"), (alpha, "alpha"))
-SELF_ARG_DOC = """
-    Parameters
-    ----------
-    b : float
-        Gaussian width :math:`b = m/(2T)` of the species [1/velocity^2].
-    alpha : float
-        Restitution coefficient :math:`\\\\alpha_{ii}` [-]."""
+_RENDERED_FOR = {"math": "float64 (plain Python / Numba nopython)", "numpy": "float64 (NumPy; floats or arrays)"}
 
 
-def _self(expr):
-    """A pair term for self collisions: b_j = b_i, mu_ji = 1/2 (c_j = c_i is combined by the caller)."""
-    return sp.factor(sp.sympify(expr).xreplace({b2: b1, mu: sp.Rational(1, 2)}))
-
-
-def fast_functions():
-    """Combined pair functions for the kernel: one call per pair, shared subexpressions.
-
-    Each is the concatenation of the individual pair terms of :func:`pair_functions`
-    (same derivations); the ``*_self`` forms are the same at b_j = b_i, mu_ji = 1/2
-    with the c_i and c_j coefficients added (for self collisions c_j = c_i).
-    """
-    z = H.cooling_rate_pair()
-    e = H.cumulant_equation_pair()
-    ta = V.tau_first_slot_pair()
-    tb = V.tau_second_slot_pair()
-    lam = V.lambda_pair()[0]
-    pres = V.pressure_pair()[0]
-    ec = V.collisional_viscosity_pair()
-    ki, kj = ec["eta_i"][0], ec["eta_j"][0]
-    k0, kci, kcj = ec["bulk"]
-    for name, coeffs, zero in (("tau_first_slot", ta, 1), ("tau_second_slot", tb, 2)):
-        _nonzero_check(name, coeffs, (zero,))
-    pair_roots = ((b1, "rb_i"), (b2, "rb_j"), (b1 + b2, "rb_ij"))
-    self_roots = ((b1, "rb"),)
-    out = [
-        Function("cooling_maxwell_pair", PAIR_ARGS, (z[0],),
-                 f"zeta_i pair term at c = 0 (see cooling_rate_pair).\n{PAIR_ARG_DOC}"),
-        Function("cooling_maxwell_self", SELF_ARGS, (_self(z[0]),),
-                 f"zeta_i self-collision term at c = 0.\n{SELF_ARG_DOC}"),
-        Function("homogeneous_pair", PAIR_ARGS, tuple(z) + tuple(e),
-                 f"(z0, z_i, z_j, e0, e_i, e_j): cooling_rate_pair and cumulant_equation_pair in one call.\n{PAIR_ARG_DOC}"),
-        Function("homogeneous_self", SELF_ARGS,
-                 (_self(z[0]), _self(z[1] + z[2]), _self(e[0]), _self(e[1] + e[2])),
-                 f"(z0, z_c, e0, e_c) for self collisions (c_j = c_i).\n{SELF_ARG_DOC}"),
-        Function("viscosity_pair", PAIR_ARGS, (ta[0], ta[2], tb[0], tb[1], lam, ki, kj, k0, kci, kcj, pres),
-                 "(tau1_0, tau1_cj, tau2_0, tau2_ci, lambda, k_i, k_j, bulk0, bulk_i, bulk_j, pressure):\n"
-                 "    tau_first_slot_pair (its c_i term vanishes), tau_second_slot_pair (its c_j term vanishes),\n"
-                 f"    lambda_pair, collisional_viscosity_pair and pressure_pair in one call.\n{PAIR_ARG_DOC}"),
-        Function("kinetic_pair", PAIR_ARGS, (ta[0], ta[2], tb[0], tb[1], lam),
-                 "(tau1_0, tau1_cj, tau2_0, tau2_ci, lambda): the first five outputs of viscosity_pair, for\n"
-                 f"    requests that need only the kinetic part (46) (and phi = 0, where lambda is not used).\n{PAIR_ARG_DOC}"),
-        Function("kinetic_self", SELF_ARGS, (_self(ta[0] + tb[0]), _self(ta[2] + tb[1]), _self(lam)),
-                 f"(tau_0, tau_c, lambda): the first three outputs of viscosity_self.\n{SELF_ARG_DOC}"),
-        Function("viscosity_self", SELF_ARGS,
-                 (_self(ta[0] + tb[0]), _self(ta[2] + tb[1]), _self(lam), _self(ki + kj), _self(k0), _self(kci + kcj),
-                  _self(pres)),
-                 "(tau_0, tau_c, lambda, k, bulk0, bulk_c, pressure) for self collisions: the self part of\n"
-                 "    tau_ii (both slots), T Lambda~_ii, the eta^k_i coefficient k_i + k_j of eta^c, the bulk term\n"
-                 f"    and the pressure term, with c_j = c_i.\n{SELF_ARG_DOC}"),
-    ]
-    roots_doc = {"pair": "\n    rb_i, rb_j, rb_ij : float\n        sqrt(b_i), sqrt(b_j), sqrt(b_i + b_j), supplied by the caller.",
-                 "self": "\n    rb : float\n        sqrt(b), supplied by the caller."}
-    for f in out:
-        kind = "self" if f.name.endswith("_self") else "pair"
-        self_c = kind == "self"
-        f.source = f.outputs
-        f.roots = self_roots if self_c else pair_roots
-        f.doc = f.doc + roots_doc[kind]
-        # outputs that vanish at alpha = 1, T_i = T_j (the c = 0 cooling and cumulant terms, and for
-        # self collisions also the c-coefficient of the cooling rate) in the stable (delta, D) form
-        f.outputs = tuple(stable(e, self_c) if vanishes_in_limit(e, self_c) else compact(e, self_collision=self_c)
-                          for e in f.outputs)
-        if self_c:
-            f.prelude = (("A", (alpha + 1) / 2), ("delta", 1 - alpha))
-        else:
-            f.args = PAIR_ARGS + ((MU_IJ, "mu_ij"), (D_SYM, "D"))
-            f.prelude = (("A", mu * (alpha + 1)), ("delta", 1 - alpha))
-            f.doc = f.doc + ("\n    mu_ij : float\n        m_i/(m_i+m_j) = 1 - mu_ji, computed by the caller without subtraction."
-                             "\n    D : float\n        mu_ij b_j - mu_ji b_i, computed by the caller from T_i - T_j (zero at equal"
-                             "\n        temperatures); the c = 0 terms are written in D and delta = 1 - alpha (stable near"
-                             "\n        the elastic limit).")
-    return out
-
-
-def monodisperse_functions():
-    eta, eta_k, eta_c, p = Mo.reduced_viscosity()
-    args_v = ((Mo.alpha, "alpha"), (Mo.phi, "phi"), (Mo.chi, "chi"), (Mo.kappa, "kappa"), (Mo.c, "c"))
-    return [
-        Function(
-            "cumulant",
-            ((Mo.alpha, "alpha"),),
-            (Mo.cumulant(),),
-            "One-species cumulant c(alpha), eq. (56) (derived: derivations.monodisperse.cumulant).",
-        ),
-        Function(
-            "reduced_cooling_rate",
-            ((Mo.alpha, "alpha"), (Mo.chi, "chi"), (Mo.c, "c")),
-            (Mo.reduced_cooling_rate(),),
-            "One-species zeta* = zeta/nu, eq. (55) with chi, reduced by (61).",
-        ),
-        Function(
-            "reduced_viscosity",
-            args_v,
-            (eta, eta_k, eta_c, p),
-            "One-species (eta*, eta_k*, eta_c*, p*), eqs. (57)-(59) and (36) in the units (60)-(61).\n\n"
-            "    kappa = xi/zeta: 1 driven (Gaussian thermostat), 0 free cooling.",
-        ),
-    ]
-
-
-MODULES = {
-    "pairs": ("Pair collision integrals of the homogeneous state and of the shear viscosity.", pair_functions),
-    "fast": ("Combined pair functions used by the kernel (same integrals, shared subexpressions).", fast_functions),
-    "monodisperse": ("Closed forms for one species (reduced units (60)-(61)).", monodisperse_functions),
-}
-
-
-def _header(doc, inputs, body, mp):
+def _header(inputs, body, rendered_for):
     return (
         "# " + "-" * 76 + "\n"
         "# GENERATED by `python -m derivations` -- do not edit by hand.\n"
         "# derivation sources: " + ", ".join(f"derivations/{s}" for s in M.SOURCES) + "\n"
         f"# inputs-sha256: {inputs}\n"
         f"# content-sha256: {M.content_hash(body)}\n"
-        f"# rendered for: {'mpmath (exact rational constants)' if mp else 'float64 (plain Python / Numba nopython)'}\n"
+        f"# rendered for: {rendered_for}\n"
         "# " + "-" * 76 + "\n" + M.BODY_MARK
     )
+
+
+def build_module(mod: Module, inputs: str) -> dict:
+    """{file name: text} of one module and its ``_mp`` twin."""
+    fns = mod.make()
+    files = {}
+    consts = mod.constants()
+    for mp in (False, True):
+        printer = _MpPrinter() if mp else _FloatPrinter()
+        imports = "from mpmath import mpf, pi, sqrt\n" if mp else f"from {mod.backend} import pi, sqrt\n"
+        names = ", ".join(repr(f.name) for f in fns)
+        body = (
+            f'"""{mod.doc}\n\nGenerated from the SymPy derivations; see derivations/codegen.py.\n"""\n\n'
+            f"{imports}\n__all__ = [{names}]\n\n" + (f"{consts}\n" if consts else "") + _outputs_table(fns) + "\n\n"
+            + "\n\n".join(render(f, printer) for f in fns)
+        )
+        rendered_for = "mpmath (exact rational constants)" if mp else _RENDERED_FOR[mod.backend]
+        files[f"{mod.stem}{'_mp' if mp else ''}.py"] = _header(inputs, body, rendered_for) + body
+    return files
 
 
 def build() -> dict:
     """{file name: text} of every generated module (runs the derivations)."""
     inputs = M.inputs_hash()
     files = {}
-    for mod, (doc, make) in MODULES.items():
-        fns = make()
-        for mp in (False, True):
-            printer = _MpPrinter() if mp else _FloatPrinter()
-            imports = "from mpmath import mpf, pi, sqrt\n" if mp else "from math import pi, sqrt\n"
-            names = ", ".join(repr(f.name) for f in fns)
-            body = (
-                f'"""{doc}\n\nGenerated from the SymPy derivations; see derivations/codegen.py.\n"""\n\n'
-                f"{imports}\n__all__ = [{names}]\n\n\n" + "\n\n".join(render(f, printer) for f in fns)
-            )
-            files[f"{mod}{'_mp' if mp else ''}.py"] = _header(doc, inputs, body, mp) + body
+    for mod in modules():
+        files.update(build_module(mod, inputs))
+    if sorted(files) != sorted(M.TARGETS):
+        raise AssertionError(f"derivations._manifest.TARGETS {sorted(M.TARGETS)} != the generated files {sorted(files)}")
     return files
-
-
-def _atomic_write(path, text):
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def write(files=None) -> list:
@@ -463,13 +231,13 @@ def write(files=None) -> list:
     M.OUT_DIR.mkdir(parents=True, exist_ok=True)
     init = M.OUT_DIR / "__init__.py"
     if not init.exists():
-        _atomic_write(init, '"""Generated numeric code (see derivations/codegen.py). Do not edit."""\n')
+        atomic_write_text(init, '"""Generated numeric code (see derivations/codegen.py). Do not edit."""\n')
     changed = []
     for name, text in files.items():
         path = M.OUT_DIR / name
         if path.exists() and path.read_text() == text:
             continue
-        _atomic_write(path, text)
+        atomic_write_text(path, text)
         changed.append(name)
     return changed
 

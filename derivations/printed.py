@@ -6,13 +6,13 @@ Transcribed from the OCR text of Garzo & Montanero, PRE 67, 021204 (2003)
 with its derivation (``simplify(derived - printed) == 0``), and
 ``derivations/NOTES.md`` records where they disagree and why.
 
-Binary-mixture symbols come from :mod:`derivations.pairs`; :math:`\\theta_i`
+Binary-mixture symbols come from :mod:`derivations.binary`; :math:`\\theta_i`
 is written :math:`m_iv_0^2/(2T_i)` with :math:`v_0` left free (it must cancel).
 """
 
 import sympy as sp
 
-from .pairs import ALPHA, CHI, C_, M, N, T, sigma
+from .binary import ALPHA, CHI, C_, M, N, T, sigma
 from .symbols import T1, T2, c1, c2, m1, m2, v0
 
 pi = sp.pi

@@ -15,7 +15,7 @@ from derivations import homogeneous as H  # noqa: E402
 from derivations import monodisperse as Mo  # noqa: E402
 from derivations import printed as Pr  # noqa: E402
 from derivations import viscosity as V  # noqa: E402
-from derivations.pairs import ALPHA, CHI, M, N, T, for_pair, linear, sigma  # noqa: E402
+from derivations.binary import ALPHA, CHI, M, N, T, for_pair, linear, sigma  # noqa: E402
 from derivations.symbols import alpha, c1, c2, m1, m2  # noqa: E402
 
 pytestmark = pytest.mark.sympy
@@ -178,7 +178,7 @@ def test_printed_C6_to_C8_equal_the_cubature(seed):
     import numpy as np
 
     import _cubature as Cu
-    from derivations.pairs import C_, SIG
+    from derivations.binary import C_, SIG
     from derivations.symbols import v0
 
     rng = np.random.default_rng(seed)

@@ -76,7 +76,7 @@ def test_generated_functions_equal_their_derivations():
     sp = pytest.importorskip("sympy")
     import importlib
 
-    from derivations import codegen
+    from derivations import emit_kernel as codegen
     from derivations.symbols import alpha, b1, b2, mu
 
     rng = __import__("numpy").random.default_rng(5)

@@ -1,11 +1,10 @@
-"""Render the Sonine-order matrix elements of :mod:`derivations.sonine` into ``granvisc/_generated/sonine*.py``.
+"""What the code generator emits for the Sonine-order modules: ``sonine``, ``sonine_enskog``.
 
-Same machinery as :mod:`derivations.codegen` (its printers and :func:`~derivations.codegen.render`,
-CSE, a float and a 50-digit mpmath rendering, hash headers), with its own manifest
-(:mod:`derivations._sonine_manifest`) so that the existing generated modules stay
-byte-identical.  The float rendering imports ``sqrt`` and ``pi`` from NumPy: every
-generated function accepts arrays (the solver :mod:`granvisc.sonine` is vectorized over
-parameter points) as well as floats.
+The matrix elements of :mod:`derivations.sonine` and the Enskog and homogeneous-state
+terms of :mod:`derivations.sonine_enskog`, rendered by :mod:`derivations.codegen` (its
+printers, CSE, the float and the 50-digit mpmath renderings, one manifest).  The float
+rendering imports ``sqrt`` and ``pi`` from NumPy: every generated function accepts arrays
+(the solver :mod:`granvisc.sonine` is vectorized over parameter points) as well as floats.
 
 Numerical form.  A pair core is :math:`\\sqrt\\pi\\sqrt{1+\\theta}\\,\\theta^{-1/2}b_i^{-1/2}\\,
 N(\\theta,A)/[\\theta^a(1+\\theta)^b]` (:class:`derivations.sonine.Core`), with
@@ -17,10 +16,9 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import _sonine_manifest as M
 from . import sonine as S
 from . import sonine_enskog as SE
-from .codegen import Function, _atomic_write, _FloatPrinter, _MpPrinter, render
+from .codegen import Function
 from .symbols import alpha, b1, b2, mu
 
 #: largest order of the one-species elastic table (Pekeris-Alterman check needs > NMAX)
@@ -40,16 +38,21 @@ PAIR_DOC = """
         Restitution coefficient :math:`\\\\alpha_{ij}` [-]."""
 
 
-def _horner(core: S.Core):
-    """N(theta, A)/(theta^a opt^b) with N Horner in A (coefficients Horner in theta); opt = 1 + theta."""
+def _horner_in_a(num):
+    """N(theta, A) as a Horner polynomial in A whose coefficients are Horner polynomials in theta (THETA, A_)."""
     th, a_ = sp.Symbol("theta"), sp.Symbol("A")
-    poly = sp.Poly(core.num.as_expr(), a_)
+    poly = sp.Poly(num, a_)
     out = sp.S.Zero
     for c in poly.all_coeffs():
         c = sp.horner(sp.expand(c), wrt=th) if c.has(th) else c
         out = out * A_ + c.xreplace({th: THETA})
+    return out
+
+
+def _horner(core: S.Core):
+    """N(theta, A)/(theta^a opt^b) with N Horner in A (coefficients Horner in theta); opt = 1 + theta."""
     den = THETA**core.a * OPT**core.b
-    return PRE * out / den
+    return PRE * _horner_in_a(core.num.as_expr()) / den
 
 
 def sonine_functions():
@@ -65,7 +68,7 @@ def sonine_functions():
     el = S.one_species_elastic(NMAX_ELASTIC)
     el_out = tuple(sp.nsimplify(el[p][q] / sp.sqrt(2 * sp.pi)) * sp.sqrt(2 * sp.pi)
                    for p in range(NMAX_ELASTIC) for q in range(NMAX_ELASTIC))
-    return [
+    return _named([
         Function(
             "tau_pair", PAIR_ARGS, pair_out,
             f"Pair cores (T1, T2) of the Sonine-order shear matrix per n_j sigma_ij^2 chi_ij, Maxwellian references.\n\n"
@@ -97,7 +100,7 @@ def sonine_functions():
             f"tau^pq of one elastic species at b = m/(2T) = 1, per n sigma^2, p, q < {NMAX_ELASTIC}, index\n"
             f"    p*{NMAX_ELASTIC} + q (derivations.sonine.one_species_elastic; exact numbers).",
         ),
-    ]
+    ], n)
 
 
 MODULE_DOC = "Sonine-order matrix elements of the shear-viscosity problem (dilute, Maxwellian references)."
@@ -118,17 +121,12 @@ ENSKOG_PAIR_DOC = """
 
 def _even_horner(expr):
     """pi N(theta, A)/(theta^a (1+theta)^b) of derivations.sonine_enskog as PRE * Horner(A; Horner(theta)) / den."""
-    th, a_ = sp.Symbol("theta"), sp.Symbol("A")
+    th = sp.Symbol("theta")
     e = sp.factor(expr / sp.pi)
     if e == 0:
         return sp.S.Zero
     num, den = sp.fraction(sp.together(e))
-    poly = sp.Poly(sp.expand(num), a_)
-    out = sp.S.Zero
-    for c in poly.all_coeffs():
-        c = sp.horner(sp.expand(c), wrt=th) if c.has(th) else c
-        out = out * A_ + c.xreplace({th: THETA})
-    return PRE * out / den.xreplace({th: THETA, 1 + th: OPT})
+    return PRE * _horner_in_a(sp.expand(num)) / den.xreplace({th: THETA, 1 + th: OPT})
 
 
 def enskog_functions():
@@ -146,7 +144,7 @@ def enskog_functions():
     quad = tuple(_horner(Q[k, mm, l]) for k in range(1, KQ + 1) for mm in range(2, KQ + 1) for l in range(2, KQ + 1))
     pair_args = ((b1, "b_i"), (b2, "b_j"), (mu, "mu_ji"), (alpha, "alpha"))
     doc_args = ENSKOG_PAIR_DOC
-    return [
+    return _named([
         Function(
             "lambda_sonine", pair_args, lam,
             f"T_i Lambda~^p_ij per n_j sigma_ij^3 chi_ij, p < {n}: the shift term (C2) projected on V_xV_y S_p\n"
@@ -178,64 +176,39 @@ def enskog_functions():
             f"<x^k S^(m)_(1/2)(x)>_M, x = b V^2, k, m <= {K}, index k*{K + 1} + m\n"
             f"    (derivations.sonine_enskog.maxwell_moments; exact rationals).",
         ),
-    ]
+    ], n)
 
 
-def _header(inputs, body, mp):
-    return (
-        "# " + "-" * 76 + "\n"
-        "# GENERATED by `python -m derivations` -- do not edit by hand.\n"
-        "# derivation sources: " + ", ".join(f"derivations/{s}" for s in M.SOURCES) + "\n"
-        f"# inputs-sha256: {inputs}\n"
-        f"# content-sha256: {M.content_hash(body)}\n"
-        f"# rendered for: {'mpmath (exact rational constants)' if mp else 'float64 (NumPy; floats or arrays)'}\n"
-        "# " + "-" * 76 + "\n" + "# ---- end of header ----\n"
-    )
+def _named(fns, n):
+    """The functions with their output names set (the index formulas of their docstrings, as names)."""
+    K, KQ = SE.KMAX, SE.QMAX
+    pq = [(p, q) for p in range(n) for q in range(n)]
+    names = {
+        "tau_pair": tuple(f"T{slot}_{p}_{q}" for slot in (1, 2) for p, q in pq),
+        "tau_self": tuple(f"tau_{p}_{q}" for p, q in pq),
+        "norms": tuple(f"N_{p}" for p in range(n)),
+        "dilation": tuple(f"D_{p}_{q}" for p, q in pq),
+        "elastic_one_species": tuple(f"tau_{p}_{q}" for p in range(NMAX_ELASTIC) for q in range(NMAX_ELASTIC)),
+        "lambda_sonine": tuple(f"lam_{p}" for p in range(n)),
+        "moments_sonine": tuple(f"W{k}_" + ("maxwell" if r == 0 else f"a_i{r + 1}" if r < K else f"a_j{r - K + 2}")
+                                for k in range(1, K + 1) for r in range(1 + 2 * (K - 1))),
+        "moments_quadratic": tuple(f"Q{k}_a_i{m}_a_j{l}" for k in range(1, KQ + 1) for m in range(2, KQ + 1)
+                                   for l in range(2, KQ + 1)),
+        "maxwell_moments": tuple(f"M_{k}_{m}" for k in range(K + 1) for m in range(K + 1)),
+    }
+    for f in fns:
+        f.names = names[f.name]
+    return fns
 
 
-def build() -> dict:
-    inputs = M.inputs_hash()
-    files = {}
-    for stem, fns, doc, consts in (
-        ("sonine", sonine_functions(), MODULE_DOC,
-         f"#: Sonine orders of tau_pair, tau_self, norms, dilation (p, q < NMAX)\nNMAX = {S.NMAX}\n"
-         f"#: orders of elastic_one_species\nNMAX_ELASTIC = {NMAX_ELASTIC}\n"),
-        ("sonine_enskog", enskog_functions(), ENSKOG_DOC,
-         f"#: Sonine orders of lambda_sonine (p < NMAX)\nNMAX = {S.NMAX}\n"
-         f"#: largest Sonine coefficient a_K of moments_sonine (moments k = 1..KMAX)\nKMAX = {SE.KMAX}\n"
-         f"#: largest K of moments_quadratic\nQMAX = {SE.QMAX}\n"),
-    ):
-        files.update(_build_module(inputs, stem, fns, doc, consts))
-    return files
+def sonine_constants() -> str:
+    """Module constants of ``granvisc/_generated/sonine.py``."""
+    return (f"#: Sonine orders of tau_pair, tau_self, norms, dilation (p, q < NMAX)\nNMAX = {S.NMAX}\n"
+            f"#: orders of elastic_one_species\nNMAX_ELASTIC = {NMAX_ELASTIC}\n")
 
 
-def _build_module(inputs, stem, fns, doc, consts) -> dict:
-    files = {}
-    for mp in (False, True):
-        printer = _MpPrinter() if mp else _FloatPrinter()
-        imports = "from mpmath import mpf, pi, sqrt\n" if mp else "from numpy import pi, sqrt\n"
-        names = ", ".join(repr(f.name) for f in fns)
-        body = (
-            f'"""{doc}\n\nGenerated from the SymPy derivations; see derivations/sonine_codegen.py.\n"""\n\n'
-            f"{imports}\n__all__ = [{names}]\n\n{consts}\n\n"
-            + "\n\n".join(render(f, printer) for f in fns)
-        )
-        files[f"{stem}{'_mp' if mp else ''}.py"] = _header(inputs, body, mp) + body
-    return files
-
-
-def write(files=None) -> list:
-    files = build() if files is None else files
-    changed = []
-    for name, text in files.items():
-        path = M.OUT_DIR / name
-        if path.exists() and path.read_text() == text:
-            continue
-        _atomic_write(path, text)
-        changed.append(name)
-    return changed
-
-
-def verify() -> list:
-    files = build()
-    return [name for name, text in files.items() if not (M.OUT_DIR / name).exists() or (M.OUT_DIR / name).read_text() != text]
+def enskog_constants() -> str:
+    """Module constants of ``granvisc/_generated/sonine_enskog.py``."""
+    return (f"#: Sonine orders of lambda_sonine (p < NMAX)\nNMAX = {S.NMAX}\n"
+            f"#: largest Sonine coefficient a_K of moments_sonine (moments k = 1..KMAX)\nKMAX = {SE.KMAX}\n"
+            f"#: largest K of moments_quadratic\nQMAX = {SE.QMAX}\n")
