@@ -13,7 +13,11 @@ Modules: :mod:`esmc.state` (system, particles, initial state),
 thermostat), :mod:`esmc.collide` (collision stage, (67)-(70)),
 :mod:`esmc.measure` (O(1) measurements), :mod:`esmc.advance` (the step),
 ``esmc.defaults`` (the one set of defaults), :mod:`esmc.estimate` (eta* and errors), :mod:`esmc.checkpoint`,
-:mod:`esmc.api` (simulate, the API; replica blocks for sweeps), ``esmc.sweep`` (many
+:mod:`esmc.rates` (relaxation times, collisions per step, the time-step check),
+:mod:`esmc.planner` (input checks and the run plan), :mod:`esmc.driver` (the run
+loop: signals, threads, checkpoints, progress; replica blocks for sweeps),
+:mod:`esmc.result` (the result and the combination of blocks),
+:mod:`esmc.api` (the API: simulate and the rest, gathered), ``esmc.sweep`` (many
 points x replica blocks on the local cores or a Dask cluster), :mod:`esmc.cli`
 (``esmc run``, ``esmc sweep``).
 """

@@ -1,7 +1,8 @@
 """Safe outputs for the command line: writability checked up front, one writer per file, strict booleans.
 
 * :func:`check_writable` tries to create (and removes) a probe file where an
-  output will go, before anything is simulated, so that an unwritable place
+  output will go (:func:`runkit.files.probe_directory`, the probe every package
+  uses), before anything is simulated, so that an unwritable place
   (``/proc/x.npz``, a directory, a path under a regular file, a read-only
   folder) is a one-line error at the start and not a traceback after the run.
 * :class:`OutputLock` holds an exclusive ``fcntl.flock`` on ``PATH.lock`` while
@@ -17,12 +18,15 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
+from pathlib import Path
+
+from runkit import files as _files
 
 __all__ = ["OutputError", "check_writable", "OutputLock", "strict_bool", "one_line"]
 
 
-class OutputError(ValueError):
-    """An output that cannot be written, or that another run is writing."""
+class OutputError(_files.OutputError):
+    """An output that cannot be written, or that another run is writing (a ValueError)."""
 
 
 def one_line(text) -> str:
@@ -79,15 +83,13 @@ def check_writable(path, what: str, *, create_dirs: bool = False) -> str:
         if not os.path.isdir(base):
             raise OutputError(f"{what} {path}: {base} is not a directory")
         parent = base
-    probe = os.path.join(parent, f".esmc-probe-{os.getpid()}-{os.path.basename(path)}"[:200])
     try:
-        fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
-    except OSError as exc:
-        reason = exc.strerror or str(exc)
+        _files.probe_directory(Path(parent), what, path)
+    except _files.OutputError as exc:
+        # the probe's OSError is the context of its OutputError: its reason, in this module's words
+        cause = exc.__context__
+        reason = (cause.strerror or str(cause)) if isinstance(cause, OSError) else str(exc)
         raise OutputError(f"{what} {path} cannot be written: {reason} ({parent})") from None
-    os.close(fd)
-    with contextlib.suppress(OSError):
-        os.unlink(probe)
     if os.path.exists(path) and not os.access(path, os.W_OK) and os.geteuid() != 0:
         # os.replace over a read-only file works on POSIX, but the user meant to protect it
         raise OutputError(f"{what} {path} exists and is read-only")

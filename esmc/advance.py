@@ -97,7 +97,7 @@ NIST = 6
 def retune_bounds(wmax, sums, off, masses, pair, T, a):
     """Let the bounds :math:`g_{\\max}` follow the partial temperatures (at a rebase).
 
-    The initial bound of pair (i, j) is ``W_SIGMAS`` thermal standard deviations
+    The initial bound of pair (i, j) is ``BOUND_SIGMAS`` thermal standard deviations
     of :math:`g\\cdot\\hat\\sigma` at :math:`T_i = T_j = T` (:mod:`esmc.state`); an
     underestimated one is raised on the fly by the collision stage and reset here.  When the
     partial temperatures :math:`T_i = \\gamma_iT` move away from *T* (mixtures of

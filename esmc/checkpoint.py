@@ -15,6 +15,7 @@ from a checkpoint continues exactly as the uninterrupted run would have.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import math
@@ -23,6 +24,8 @@ import zipfile
 
 import numpy as np
 
+from runkit.canonical import sorted_json
+
 from .state import State
 
 FORMAT = "esmc-checkpoint-1"
@@ -30,6 +33,12 @@ FORMAT = "esmc-checkpoint-1"
 
 class CheckpointError(ValueError):
     """A checkpoint that cannot be used for the requested run."""
+
+
+def default_checkpoint_path(params: dict) -> str:
+    """``.esmc_checkpoints/<hash of the parameters>.ckpt.npz`` in the working directory."""
+    key = hashlib.sha256(sorted_json(params).encode()).hexdigest()[:16]
+    return os.path.join(".esmc_checkpoints", f"run-{key}.ckpt.npz")
 
 
 def save(path: str, state: State, meta: dict) -> None:
@@ -41,7 +50,7 @@ def save(path: str, state: State, meta: dict) -> None:
     payload = {"format": FORMAT, **meta}
     try:
         with open(tmp, "wb") as fh:
-            np.savez(fh, meta=np.array(json.dumps(payload, sort_keys=True)), **state.arrays())
+            np.savez(fh, meta=np.array(sorted_json(payload)), **state.arrays())
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -241,7 +250,7 @@ def check_run(path: str, state: State, meta: dict, params: dict, system, nbins: 
     from .collide import PR_W0
     from .measure import M_XX, M_ZZ, NSUM, n_series, recompute_sums
 
-    if meta.get("params") != json.loads(json.dumps(params)):
+    if meta.get("params") != json.loads(sorted_json(params)):
         raise CheckpointError(
             f"checkpoint {path} belongs to a different run (parameters differ); "
             "remove it, pass --overwrite to start afresh, or run with the checkpoint's parameters"

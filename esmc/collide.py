@@ -47,7 +47,7 @@ with each collision counted once.  The printed (70) has :math:`n/(2N\\Delta t)`;
 factor 1/2 is right only if the dagger sum counts each collision twice (once
 from each partner).  With the ordered loop above, counting once,
 :math:`n/(N\\Delta t)` is what reproduces (22) and the equilibrium pressure (36)
-(test: ``tests/test_esmc_equilibrium.py``).
+(test: ``test_equilibrium_pressure_is_eq_36_*`` in ``tests/test_esmc_validation.py``).
 
 Two estimators of :math:`P^c` are accumulated: the literal sum (70) over accepted
 collisions, and its Rao-Blackwellisation, the sum over all candidates of the
@@ -95,10 +95,13 @@ A_CLIP = 18  # acceptance probability lost to too-low bounds: sum over raises of
 NACC = 19
 
 
-#: Bounds :math:`g_{\max}` in thermal standard deviations of :math:`g\cdot\hat\sigma` (initial value
-#: ``esmc.state.W_SIGMAS``; the bounds are retuned to this many at rebases,
-#: :func:`esmc.advance.retune_bounds`).  A Maxwellian candidate exceeds 5 with
-#: probability 3e-7.
+#: Bounds :math:`g_{\max}` on :math:`g\cdot\hat\sigma` in thermal standard deviations
+#: :math:`\sqrt{T(1/m_i+1/m_j)}` (the standard deviation of :math:`g\cdot\hat\sigma` for a random
+#: direction and Maxwellian velocities): the initial bounds at :math:`T(0)`
+#: (:func:`esmc.state.build_system` reads it at each call), and the bounds are retuned to this many at
+#: rebases (:func:`esmc.advance.retune_bounds`, fixed when the kernel is compiled).  5 standard
+#: deviations: a Maxwellian candidate exceeds it with probability 3e-7 (then the bound is raised,
+#: Section V), and the acceptance rate is about 0.4/5 = 8 %.
 BOUND_SIGMAS = 5.0
 
 _U32 = np.uint64(32)

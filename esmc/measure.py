@@ -29,8 +29,6 @@ independent of the number of particles.
 
 from __future__ import annotations
 
-import numpy as np
-
 from ._numba import jit
 
 # ---- layout of the per-species sums ------------------------------------

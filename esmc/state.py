@@ -25,22 +25,15 @@ import warnings
 
 import numpy as np
 
-from ._numba import jit, pjit, prange
+from . import collide as _collide
+from ._numba import pjit, prange
 from .advance import CF_A, CF_CREB, CF_GREB, CF_H, CF_LREB, CF_MEAS, CF_NTOT, CF_NUC, CF_T0, CF_THERMO, NCF
 from .advance import IS_STEP, NIST, NST, ST_LAM
-from .collide import BOUND_SIGMAS, NPAIR, PR_DISS, PR_ELL, PR_MRED, PR_MUIJ, PR_MUJI, PR_OPA, PR_RATE, PR_W0
+from .collide import NPAIR, PR_DISS, PR_ELL, PR_MRED, PR_MUIJ, PR_MUJI, PR_OPA, PR_RATE, PR_W0
 from .measure import MEAS_ALL, NSUM, n_series, recompute_sums
 from .rng import normal_pair, seed_state
 
 __all__ = ["EsmcWarning", "System", "State", "build_system", "new_state", "particle_counts"]
-
-#: Initial bound on :math:`g\cdot\hat\sigma` in units of its thermal scale
-#: :math:`\sqrt{T(1/m_i+1/m_j)}` (the standard deviation of :math:`g\cdot\hat\sigma` for a random
-#: direction and Maxwellian velocities).  5 standard deviations: a candidate
-#: exceeds it with probability 3e-7 (then the bound is raised, Section V),
-#: and the acceptance rate is about 0.4/5 = 8 %.
-W_SIGMAS = BOUND_SIGMAS
-
 
 #: Below this many particles of a species per replica a warning is issued.
 FEW_PARTICLES = 50
@@ -202,7 +195,8 @@ def build_system(mixture, particles: int) -> System:
     pair[:, :, PR_OPA] = 1.0 + alpha
     pair[:, :, PR_MRED] = mij
     pair[:, :, PR_DISS] = (1.0 - alpha**2) * mij
-    pair[:, :, PR_W0] = W_SIGMAS * np.sqrt(1.0 / m[:, None] + 1.0 / m[None, :])
+    # initial bounds: BOUND_SIGMAS thermal standard deviations at T(0), read here at each call
+    pair[:, :, PR_W0] = _collide.BOUND_SIGMAS * np.sqrt(1.0 / m[:, None] + 1.0 / m[None, :])
 
     # (61): nu = sqrt(pi) n sigma_ab^2 v0, v0 = sqrt(2 T (1/m_a + 1/m_b)); sigma_ab = 1 here
     nu_coef = float(np.sqrt(np.pi) * n * np.sqrt(2.0 * (1.0 / m[a_ref] + 1.0 / m[b_ref])))

@@ -1,4 +1,9 @@
-"""Canonical JSON: one order-independent text for equal parameters (sweep keys, checkpoint and run identities)."""
+"""Canonical JSON: one order-independent text for equal parameters (sweep keys, checkpoint and run identities).
+
+:func:`canonical_json` is the text of new identities; :func:`sorted_json` is the
+plain sorted-keys text of identities and records already stored in files (esmc's
+checkpoint names and metadata), which must not change.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +12,7 @@ import math
 
 import numpy as np
 
-__all__ = ["canonical", "canonical_json"]
+__all__ = ["canonical", "canonical_json", "sorted_json"]
 
 
 def canonical(obj):
@@ -41,3 +46,14 @@ def canonical(obj):
 def canonical_json(obj) -> str:
     """The canonical JSON text of ``obj``: :func:`canonical`, keys sorted, no spaces."""
     return json.dumps(canonical(obj), sort_keys=True, separators=(",", ":"))
+
+
+def sorted_json(obj) -> str:
+    """``json.dumps(obj, sort_keys=True)``: the JSON text of ``obj`` with keys sorted, Python's default separators.
+
+    Unlike :func:`canonical_json` nothing is normalised (``-0.0`` stays, NaN is written
+    as ``NaN``): the text of identities and records that already name or fill files
+    (esmc's default checkpoint names and checkpoint metadata), so that a file written
+    before is still found and read the same.
+    """
+    return json.dumps(obj, sort_keys=True)

@@ -19,6 +19,7 @@ import pytest
 import granvisc
 import esmc
 from esmc import api as A
+from esmc import collide as C
 from esmc import state as S
 
 pytestmark = [pytest.mark.esmc, pytest.mark.numba]
@@ -99,7 +100,7 @@ def test_a_time_step_that_becomes_too_large_during_the_run_is_stopped(monkeypatc
 # -------------------------------------------------------------- omega_max
 def test_an_underestimated_omega_max_is_raised_retuned_and_reported(monkeypatch):
     mix = granvisc.Mixture(mass_ratio=4.0, x1=0.5, phi=0.2, alpha=1.0)  # elastic, unsheared: no transient
-    monkeypatch.setattr(S, "W_SIGMAS", 0.5)  # initial bounds at 0.5 thermal sd: most candidates exceed them
+    monkeypatch.setattr(C, "BOUND_SIGMAS", 0.5)  # initial bounds at 0.5 thermal sd: most candidates exceed them
     kw = dict(particles=4000, replicas=2, shear=0.0, theory=False)
     with pytest.warns(esmc.EsmcWarning, match="omega_max were too low during the measurement window"):
         early = esmc.simulate(mix, burn_in=0.0, duration=8.0, **kw)
