@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import io
 import json
 import os
 import signal
@@ -71,25 +72,18 @@ def _names(text):
 def build_parser() -> argparse.ArgumentParser:
     # imported here, not at the top: esmc.defaults imports granvisc (numpy), which must load after
     # main() has installed its Ctrl-C/SIGTERM handling (an early interrupt is then one line)
+    from granvisc.cli_args import add_mixture_args
+
     from .defaults import CHECKPOINT_EVERY, MIXTURE, MIXTURE_LABEL, RUN
+    from .estimate import ESTIMATORS
 
     p = argparse.ArgumentParser(prog="esmc", description="Enskog simulation Monte Carlo of uniform shear flow (granular mixtures)")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="simulate one mixture and estimate eta*", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    g = r.add_argument_group(f"mixture (binary shorthand, the defaults are {MIXTURE_LABEL}: "
-                             + ", ".join(f"{k} = {_g(v)}" for k, v in MIXTURE.items()) + ")")
-    g.add_argument("--mass-ratio", type=float, default=None, help=f"m1/m2 (default {_g(MIXTURE['mass_ratio'])})")
-    g.add_argument("--size-ratio", type=float, default=None,
-                   help=f"sigma1/sigma2 (default {_g(MIXTURE['size_ratio'])})")
-    g.add_argument("--x1", type=float, default=None, help=f"mole fraction of species 1 (default {_g(MIXTURE['x1'])})")
-    g2 = r.add_argument_group("mixture (any number of species, instead of the shorthand)")
-    g2.add_argument("--masses", type=_floats, default=None, help="comma-separated masses, e.g. 1 for one species")
-    g2.add_argument("--diameters", type=_floats, default=None, help="comma-separated diameters")
-    g2.add_argument("--fractions", type=_floats, default=None, help="comma-separated mole fractions")
-    r.add_argument("--phi", type=float, default=MIXTURE["phi"], help="solid fraction (default %(default)g)")
-    r.add_argument("--alpha", type=float, default=MIXTURE["alpha"],
-                   help="coefficient of restitution, all pairs (default %(default)g)")
+    add_mixture_args(r, MIXTURE, title=f"mixture (binary shorthand, or --masses/--diameters/--fractions for any s; "
+                     f"the defaults are {MIXTURE_LABEL}: " + ", ".join(f"{k} = {_g(v)}" for k, v in MIXTURE.items())
+                     + ")")
     s = r.add_argument_group("simulation (defaults: esmc.defaults.RUN, also those of esmc.simulate)")
     s.add_argument("--particles", type=int, default=RUN["particles"], help="particles per replica (default %(default)s)")
     s.add_argument("--replicas", type=int, default=RUN["replicas"], help="independent replicas (default %(default)s)")
@@ -104,7 +98,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "species, at least 5) (default %(default)s)")
     s.add_argument("--time-step", dest="h", type=_auto_or_float("--time-step"), default=RUN["h"],
                    help="nu*dt, or 'auto' (at most 1 %% of a species colliding per step) (default %(default)g)")
-    s.add_argument("--estimator", choices=("auto", "plateau", "extrapolate"), default=RUN["estimator"],
+    s.add_argument("--estimator", choices=ESTIMATORS, default=RUN["estimator"],
                    help="eta* estimator: 'extrapolate' fits eta0 + k a*^2 over the shear rates, 'plateau' averages "
                         "one rate (biased by k a*^2), 'auto' is 'extrapolate' for two or more rates (default "
                         "%(default)s)")
@@ -137,8 +131,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _sweep_parser(sub):
-    from .defaults import RUN
-    from granvisc.sweep import SHORTHAND
+    from granvisc.cli_args import add_mixture_args
+    from granvisc.defaults import SHORTHAND as SHORTHAND_DEFAULTS
+
+    from .defaults import RESULTS_SUFFIX, RUN, SWEEP_OUT, SWEEP_SEED
+    from .sweep import SWEEPABLE
 
     w = sub.add_parser(
         "sweep", help="simulate many parameter points (replica blocks on all local cores, or a Dask cluster)",
@@ -148,13 +145,11 @@ def _sweep_parser(sub):
         "the results folder, so rerunning the same command after an interruption computes only what is missing.",
     )
     w.add_argument("spec", nargs="?", default=None, help="TOML sweep specification (optional; flags override it)")
-    g = w.add_argument_group("fixed mixture parameters")
-    for flag, kind in (("--mass-ratio", float), ("--size-ratio", float), ("--x1", float), ("--phi", float),
-                       ("--alpha", float), ("--masses", _floats), ("--diameters", _floats), ("--fractions", _floats)):
-        g.add_argument(flag, type=kind, default=None)
+    required = "required, unless the spec's [mixture] gives it or it is swept"
+    add_mixture_args(w, SHORTHAND_DEFAULTS, title="fixed mixture parameters (over the spec's [mixture])",
+                     notes={"phi": required, "alpha": required})
     w.add_argument("--param", action="append", default=None, metavar="NAME=START:STOP:NUM",
-                   help=f"swept parameter ({', '.join(SHORTHAND)}, shear, particles, duration) or NAME=v1,v2,...; "
-                        "repeat for a grid")
+                   help=f"swept parameter ({', '.join(SWEEPABLE)}) or NAME=v1,v2,...; repeat for a grid")
     s = w.add_argument_group("simulation (per point)")
     # default None: a spec's [esmc] table may set them; unset, esmc.defaults.RUN applies (named in the help)
     s.add_argument("--particles", type=int, default=None, help=f"particles per replica (default {_g(RUN['particles'])})")
@@ -167,24 +162,21 @@ def _sweep_parser(sub):
     s.add_argument("--shear", type=_floats, default=None,
                    help=f"initial a*(0), comma-separated for several (default {_g(RUN['shear'])})")
     s.add_argument("--measure", type=_names, default=None, metavar="NAMES", help="diagnostics (default all)")
-    s.add_argument("--seed", type=int, default=None, help="sweep seed (default 1); point seeds derive from it")
+    s.add_argument("--seed", type=int, default=None, help=f"sweep seed (default {SWEEP_SEED}); point seeds derive from it")
     s.add_argument("--replicas-per-task", type=int, default=None,
                    help="replicas per task (default: all replicas of a point in one task)")
     s.add_argument("--max-steps", type=int, default=None,
                    help="most steps (duration / time step) a point may plan (default 1e7)")
     s.add_argument("--no-theory", action="store_true", help="no theory columns")
     r = w.add_argument_group("output and where it runs")
-    r.add_argument("--out", default=None, help="output CSV (default esmc-sweep.csv)")
-    r.add_argument("--results", default=None, help="folder of per-block results (default: OUT.parts; kept)")
+    r.add_argument("--out", default=None, help=f"output CSV (default {SWEEP_OUT})")
+    r.add_argument("--results", default=None, help=f"folder of per-block results (default: OUT{RESULTS_SUFFIX}; kept)")
     r.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run on this Dask scheduler")
     r.add_argument("--dask-local", type=int, default=None, metavar="N", help="start a Dask LocalCluster of N workers")
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="progress bar (default: when stderr is a terminal)")
     r.add_argument("--no-progress", dest="progress", action="store_false")
-
-
-_SWEEP_EXTRA = ("shear", "particles", "duration", "replicas", "burn_in", "h")
 
 
 def _positive_or_none(value, flag):
@@ -196,36 +188,21 @@ def _positive_or_none(value, flag):
 def sweep(args) -> int:
     from pathlib import Path
 
-    from granvisc import runner
-    from granvisc.sweep import SHORTHAND, SpecError, grid_points, load_spec, merge_mixture, parse_param
-
     from ._io import OutputError, OutputLock, check_writable
-    from .sweep import assemble, point_tasks, settings_from_spec, DEFAULT_SETTINGS
+    from .defaults import RESULTS_SUFFIX, SWEEP_OUT, SWEEP_SEED
+    from .sweep import (DEFAULT_SETTINGS, ResultStore, SpecError, assemble, load_spec, plan_sweep, run_plan,
+                        settings_from_spec, spec_points, write_table)
 
     spec = load_spec(args.spec) if args.spec else {}
     if "theory" in spec:
         raise SpecError("this spec has a [theory] table: run it with  granvisc sweep")
-    base = merge_mixture(spec.get("mixture", {}), args)
-    grid = dict(spec.get("grid", {}))
-    parsed = [parse_param(text, SHORTHAND + _SWEEP_EXTRA) for text in args.param or []]
-    names = [n for n, _ in parsed]
-    if len(set(names)) != len(names):
-        raise ValueError("each --param may appear once")
-    grid.update(dict(parsed))
-    points = grid_points(base, grid, spec.get("points", ()))
-    for p in points:
-        for k in ("particles", "replicas"):
-            if k in p:
-                v = p[k]
-                if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer():
-                    raise ValueError(f"{k} must be an integer; got {v!r}")
-                p[k] = int(v)
+    points = spec_points(spec, args, args.param)
     sim, opts = settings_from_spec(spec.get("esmc", {}))
     for k in ("particles", "replicas", "duration", "burn_in", "h", "shear", "measure"):
         if getattr(args, k) is not None:
             sim[k] = getattr(args, k)
     settings = {**DEFAULT_SETTINGS, **sim}
-    seed = args.seed if args.seed is not None else spec.get("seed", 1)
+    seed = args.seed if args.seed is not None else spec.get("seed", SWEEP_SEED)
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
         raise ValueError(f"seed must be an integer in [0, 2**63); got {seed!r}")
     per_task = args.replicas_per_task if args.replicas_per_task is not None else opts.get("replicas_per_task")
@@ -235,16 +212,10 @@ def sweep(args) -> int:
     dask_local = _positive_or_none(args.dask_local if args.dask_local is not None else run_opts.get("dask_local"),
                                    "--dask-local")
     _positive_or_none(args.max_steps, "--max-steps")
-    out = Path(args.out or spec.get("out", "esmc-sweep.csv"))
-    results = Path(args.results or run_opts.get("results", str(out) + ".parts"))
+    out = Path(args.out or spec.get("out", SWEEP_OUT))
+    results = Path(args.results or run_opts.get("results", str(out) + RESULTS_SUFFIX))
 
-    info, seen, tasks = [], set(), []
-    for p in points:
-        key, pseed, mix_kw, psim, ptasks = point_tasks(p, settings, seed, per_task, max_steps=args.max_steps)
-        if key not in seen:
-            seen.add(key)
-            info.append((key, pseed, mix_kw, psim, ptasks))
-            tasks.extend(ptasks)
+    plan = plan_sweep(points, settings, seed=seed, replicas_per_task=per_task, max_steps=args.max_steps)
     # every output is checked before anything runs
     check_writable(out, "--out")
     try:
@@ -259,21 +230,18 @@ def sweep(args) -> int:
     if results.resolve() == out.resolve():
         raise OutputError(f"--out and --results are the same path ({out})")
     with OutputLock(out, "--out"):
-        store = runner.ResultStore(results)
+        store = ResultStore(results)
         try:
-            stats = runner.run_tasks(
-                tasks, store, workers=workers, scheduler=args.scheduler or run_opts.get("scheduler"),
-                dask_local=dask_local, progress=args.progress, desc="esmc sweep",
-            )
+            stats = run_plan(plan, store, workers=workers, scheduler=args.scheduler or run_opts.get("scheduler"),
+                             dask_local=dask_local, progress=args.progress)
         except KeyboardInterrupt as exc:
-            done = sum(1 for t in tasks if store.has(t.key))
             kind = _kind(exc)
-            print(f"esmc: {kind}; {done} of {len(tasks)} replica blocks are kept in {results}: rerun the same "
-                  "command to compute only the missing ones", file=sys.stderr)
+            print(f"esmc: {kind}; {plan.blocks_done(store)} of {len(plan.tasks)} replica blocks are kept in {results}: "
+                  "rerun the same command to compute only the missing ones", file=sys.stderr)
             return _exit_code(exc)
-        table, _ = assemble(info, store, sweep_seed=seed, theory=theory)
-        files = runner.write_table(table, out)
-    print(f"wrote {len(info)} points to " + " and ".join(str(f) for f in files)
+        table, _ = assemble(plan.points, store, sweep_seed=seed, theory=theory)
+        files = write_table(table, out)
+    print(f"wrote {len(plan.points)} points to " + " and ".join(str(f) for f in files)
           + f"; {stats.computed} replica blocks computed, {stats.reused} reused (results in {results}), "
             f"{stats.backend}, {stats.wall_seconds:.1f} s")
     return 0
@@ -281,21 +249,11 @@ def sweep(args) -> int:
 
 def _mixture(args):
     import granvisc
+    from granvisc.cli_args import mixture_kwargs
 
     from .defaults import MIXTURE
 
-    explicit = any(v is not None for v in (args.masses, args.diameters, args.fractions))
-    if explicit:
-        if any(v is not None for v in (args.mass_ratio, args.size_ratio, args.x1)):
-            raise ValueError("give either --mass-ratio/--size-ratio/--x1 or --masses/--diameters/--fractions")
-        return granvisc.Mixture(phi=args.phi, alpha=args.alpha, masses=args.masses, diameters=args.diameters,
-                                fractions=args.fractions)
-    return granvisc.Mixture(
-        phi=args.phi, alpha=args.alpha,
-        mass_ratio=MIXTURE["mass_ratio"] if args.mass_ratio is None else args.mass_ratio,
-        size_ratio=MIXTURE["size_ratio"] if args.size_ratio is None else args.size_ratio,
-        x1=MIXTURE["x1"] if args.x1 is None else args.x1,
-    )
+    return granvisc.Mixture(**mixture_kwargs(args, MIXTURE))
 
 
 def _fmt(v, se=None):
@@ -348,19 +306,14 @@ def save_npz(path, res) -> None:
     """Results (JSON summary) and time series in one ``.npz``, written atomically (temp file, fsync, rename)."""
     import numpy as np
 
+    from runkit.files import atomic_write
+
     path = os.fspath(path)
-    tmp = f"{path}.tmp-{os.getpid()}"
     arrays = {f"series_{k}": np.asarray(v) for k, v in res.series.items()}
     arrays.update({f"replica_{k}": np.asarray(v) for k, v in res.replica_values.items()})
-    try:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, summary=np.array(json.dumps(res.to_dict(), sort_keys=True)), **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    buf = io.BytesIO()
+    np.savez(buf, summary=np.array(json.dumps(res.to_dict(), sort_keys=True)), **arrays)
+    atomic_write(path, buf.getvalue())
     try:  # make the rename durable
         fd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
         try:

@@ -18,7 +18,8 @@ Why these values (measured: ``benchmarks/bench_esmc_coverage.py``, ``benchmarks/
 
 from __future__ import annotations
 
-__all__ = ["RUN", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL"]
+__all__ = ["RUN", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL", "SWEEP_SEED", "SWEEP_OUT",
+           "RESULTS_SUFFIX"]
 
 try:  # the mixture shared with granvisc (granvisc.defaults), named after its figure
     from granvisc.defaults import FIG5_MIXTURE as _FIG5
@@ -47,3 +48,9 @@ CHECKPOINT_EVERY = 60.0
 BINS = 400
 #: Level of the confidence interval ``eta_ci95``.
 CONFIDENCE = 0.95
+#: Seed of ``esmc sweep`` and :func:`esmc.sweep.esmc_sweep` (each point's seed derives from it).
+SWEEP_SEED = 1
+#: The table ``esmc sweep`` writes unless told (``--out``, the spec's ``out``).
+SWEEP_OUT = "esmc-sweep.csv"
+#: The per-block results folder of a sweep is its table's name with this appended (``--results``).
+RESULTS_SUFFIX = ".parts"

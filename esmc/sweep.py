@@ -5,17 +5,19 @@ The unit of work is a *block* of the replicas of one point
 stream, and so the same trajectory, whichever block or worker runs it, so the
 point's estimates (:func:`esmc.api.combine`) are those of one
 :func:`esmc.simulate` call with the same seed, bit for bit.  The engine is
-:mod:`granvisc.runner`: finished blocks are written as they arrive to the
-results folder (one JSON file per block, keyed by a hash of the point's
-mixture, the run settings, its seed and the block), a restarted sweep skips
-them, and the points are assembled into one tidy table.
+:mod:`runkit` (:func:`runkit.tasks.run_tasks`): finished blocks are written as
+they arrive to the results folder (one JSON file per block, keyed by a hash of
+the point's mixture, the run settings, its seed and the block), a restarted
+sweep skips them, and the points are assembled into one tidy table.  A sweep is
+planned (:func:`plan_sweep`: every point validated, its blocks as tasks), run
+(:func:`run_plan`) and assembled (:func:`assemble`); :func:`esmc_sweep` does the three.
 
-Seeds.  Each point's seed is :func:`granvisc.runner.derive_seed` of the sweep
-seed and the point's key (mixture and settings), so a point gets the same
-numbers in any sweep that contains it, on any backend.
+Seeds.  Each point's seed is :func:`derive_seed` of the sweep seed and the
+point's key (mixture and settings), so a point gets the same numbers in any
+sweep that contains it, on any backend.
 
-Specification (TOML, see :mod:`granvisc.sweep` for ``[mixture]``, ``[grid]``,
-``[[points]]`` and ``[run]``)::
+Specification (TOML, :data:`SPEC`: that of :mod:`granvisc.sweep` for ``[mixture]``,
+``[grid]``, ``[[points]]`` and ``[run]``, with the table ``[esmc]``)::
 
     seed = 1
     out = "esmc.csv"
@@ -49,32 +51,90 @@ Example (Python)::
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 import warnings
 
 import numpy as np
 
-from granvisc import runner as _runner
+from granvisc import defaults as _gdefaults
+from granvisc import sweep as _gsweep
+from granvisc.sweep import ResultStore, SpecError, write_table
+from runkit import keys as _keys
+from runkit import tasks as _tasks
 
 from . import api as _api
+from . import defaults as _defaults
 from ._io import strict_bool
 
 __all__ = ["esmc_sweep", "SETTINGS", "MIXTURE_KEYS", "point_key", "point_keys", "point_tasks", "assemble",
-           "DEFAULT_SETTINGS"]
+           "DEFAULT_SETTINGS", "SPEC", "SWEEPABLE", "SpecError", "ResultStore", "load_spec", "spec_points",
+           "derive_seed", "SweepPlan", "plan_sweep", "run_plan", "write_table"]
 
 #: Mixture arguments a point may give (granvisc.Mixture).
 MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "contact")
 #: Simulation settings (esmc.simulate's arguments); the first six may differ between points.
 SETTINGS = ("shear", "particles", "replicas", "duration", "burn_in", "h", "estimator", "thermostat", "bins", "measure")
 PER_POINT = ("shear", "particles", "replicas", "duration", "burn_in", "h")
-#: Settings of a sweep unless given (esmc.simulate's defaults).
+#: Settings of a sweep unless given (esmc.simulate's defaults, ``esmc.defaults.RUN``).
 DEFAULT_SETTINGS = dict(
-    particles=_api.DEFAULTS["particles"], replicas=_api.DEFAULTS["replicas"], duration=_api.DEFAULTS["duration"],
-    burn_in=_api.DEFAULTS["burn_in"], h=_api.DEFAULTS["h"], shear=list(_api.DEFAULTS["shear"]), estimator=_api.DEFAULTS["estimator"],
-    thermostat=True, bins=None, measure=None,
+    particles=_defaults.RUN["particles"], replicas=_defaults.RUN["replicas"], duration=_defaults.RUN["duration"],
+    burn_in=_defaults.RUN["burn_in"], h=_defaults.RUN["h"], shear=list(_defaults.RUN["shear"]),
+    estimator=_defaults.RUN["estimator"], thermostat=True, bins=None, measure=None,
 )
 #: The ``[esmc]`` table may also hold these (how the sweep runs, not what a point is).
 SWEEP_OPTIONS = ("replicas_per_task", "theory")
+#: Parameters a sweep may vary (``--param``, ``[grid]``): the binary shorthand, phi, alpha and per-point settings.
+SWEEPABLE = _gsweep.SHORTHAND + ("shear", "particles", "duration", "replicas", "burn_in", "h")
+#: The specification format of ``esmc sweep``: :data:`granvisc.sweep.SPEC` with the ``[esmc]`` table.
+SPEC = _gsweep.SPEC.extended("esmc", before="run")
+#: Prefix of the text hashed into a point's seed (:func:`derive_seed`; fixed: part of every seed).
+SEED_SALT = "granvisc-sweep-seed"
+
+
+def load_spec(path) -> dict:
+    """Read a TOML sweep specification (:data:`SPEC`); see :func:`granvisc.sweep.load_spec`."""
+    return SPEC.load(path)
+
+
+def derive_seed(sweep_seed: int, key: str) -> int:
+    """The seed of the point ``key`` in a sweep seeded with ``sweep_seed``, in [0, 2**63) (:func:`runkit.keys.derive_seed`)."""
+    return _keys.derive_seed(sweep_seed, key, SEED_SALT)
+
+
+def spec_points(spec: dict, flags=None, params=()) -> list[dict]:
+    """The points of a sweep: the spec's ``[mixture]`` overridden by ``flags``, its ``[grid]`` and ``--param`` s, its ``[[points]]``.
+
+    Parameters
+    ----------
+    spec : dict
+        A specification (:func:`load_spec`; ``{}`` for none).
+    flags : argparse.Namespace, optional
+        Mixture flags (those not None override the spec, :func:`granvisc.sweep.merge_mixture`).
+    params : iterable of str
+        ``NAME=START:STOP:NUM`` or ``NAME=v1,v2,...`` (NAME in :data:`SWEEPABLE`), each at most once.
+
+    Raises
+    ------
+    ValueError
+        For a bad parameter (named); ``particles``/``replicas`` that are not integers.
+    """
+    base = _gsweep.merge_mixture(spec.get("mixture", {}), flags)
+    grid = dict(spec.get("grid", {}))
+    parsed = [_gsweep.parse_param(text, SWEEPABLE) for text in params or []]
+    names = [n for n, _ in parsed]
+    if len(set(names)) != len(names):
+        raise ValueError("each --param may appear once")
+    grid.update(dict(parsed))
+    points = _gsweep.grid_points(base, grid, spec.get("points", ()))
+    for p in points:
+        for k in ("particles", "replicas"):
+            if k in p:
+                v = p[k]
+                if isinstance(v, bool) or not isinstance(v, (int, float)) or not float(v).is_integer():
+                    raise ValueError(f"{k} must be an integer; got {v!r}")
+                p[k] = int(v)
+    return points
 
 
 def _real(v, name):
@@ -130,7 +190,7 @@ def _mixture(mix_kw):
 
 def point_key(mixture, sim: dict) -> str:
     """Hash of what a point's result depends on: the mixture (with its chi_ij), the settings, esmc's version."""
-    return _runner.key_of({"kind": "esmc-point", "esmc": _api.VERSION, "mixture": _api._mixture_params(mixture),
+    return _keys.key_of({"kind": "esmc-point", "esmc": _api.VERSION, "mixture": _api._mixture_params(mixture),
                            "settings": sim})
 
 
@@ -166,7 +226,7 @@ def point_tasks(point: dict, settings: dict, sweep_seed: int, replicas_per_task=
               duration=sim["duration"], burn_in=sim["burn_in"], h=sim["h"], estimator=sim["estimator"],
               thermostat=sim["thermostat"], bins=sim["bins"], measure=sim["measure"], max_steps=max_steps)
     key = point_key(mixture, sim)
-    seed = _runner.derive_seed(sweep_seed, key)
+    seed = derive_seed(sweep_seed, key)
     R = int(sim["replicas"])
     if replicas_per_task is not None and (isinstance(replicas_per_task, bool) or not isinstance(
             replicas_per_task, (int, np.integer)) or replicas_per_task < 1):
@@ -176,8 +236,8 @@ def point_tasks(point: dict, settings: dict, sweep_seed: int, replicas_per_task=
     tasks = []
     for a in range(0, R, k):
         b = min(a + k, R)
-        tasks.append(_runner.Task(
-            key=_runner.key_of({"point": key, "seed": seed, "block": [a, b]}),
+        tasks.append(_tasks.Task(
+            key=_keys.key_of({"point": key, "seed": seed, "block": [a, b]}),
             func="esmc.sweep:_run_block",
             args={"mixture": mix_kw, "settings": sim, "seed": seed, "block": [a, b], **extra},
             cost=_cost(mixture, sim, b - a),
@@ -223,9 +283,8 @@ def assemble(points_info, store, *, sweep_seed, theory=True) -> tuple[dict, list
                 for i in range(s):
                     row[f"{name}_{i + 1}"] = float(np.asarray(arr).reshape(-1)[i])
         else:
-            row["mass_ratio"] = float(mix_kw.get("mass_ratio", 1.0))
-            row["size_ratio"] = float(mix_kw.get("size_ratio", 1.0))
-            row["x1"] = float(mix_kw.get("x1", 0.5))
+            for k in ("mass_ratio", "size_ratio", "x1"):  # granvisc.Mixture's values where a point gives none
+                row[k] = float(mix_kw.get(k, _gdefaults.SHORTHAND[k]))
         row["phi"] = float(np.asarray(mixture.phi).reshape(-1)[0])
         row["alpha"] = float(mix_kw["alpha"]) if "alpha" in mix_kw else float("nan")
         p = res.params
@@ -280,7 +339,7 @@ def assemble(points_info, store, *, sweep_seed, theory=True) -> tuple[dict, list
     return table, results
 
 
-def esmc_sweep(points, *, settings=None, seed: int = 1, replicas_per_task=None, results_dir=None, workers=None,
+def esmc_sweep(points, *, settings=None, seed: int = _defaults.SWEEP_SEED, replicas_per_task=None, results_dir=None, workers=None,
                scheduler=None, dask_local=None, progress=False, theory: bool = True):
     """Simulate every point (replica blocks as tasks) and return the tidy table.
 
@@ -303,7 +362,7 @@ def esmc_sweep(points, *, settings=None, seed: int = 1, replicas_per_task=None, 
         Per-block results (kept; a restarted sweep reuses them); default: a
         temporary folder, removed afterwards.
     workers, scheduler, dask_local, progress
-        See :func:`granvisc.runner.run_tasks`.
+        See :func:`runkit.tasks.run_tasks`.
     theory : bool
         Add the theory's values (``*_theory`` columns; NaN where it has no solution).
 
@@ -320,12 +379,55 @@ def esmc_sweep(points, *, settings=None, seed: int = 1, replicas_per_task=None, 
         ``collision_fraction``, ``relaxation_time``), theory (``*_theory``) and
         provenance (``wall_seconds``, ``seed``, ``sweep_seed``, ``key``, versions,
         ``git_revision``).  Reduced units (60)-(64).
-    stats : granvisc.runner.RunStats
+    stats : runkit.tasks.RunStats
 
     Raises
     ------
     ValueError
         For a bad point or setting (named), before anything runs.
+    """
+    plan = plan_sweep(points, settings, seed=seed, replicas_per_task=replicas_per_task)
+    with tempfile.TemporaryDirectory(prefix="esmc-sweep-") as tmp:
+        store = ResultStore(tmp if results_dir is None else results_dir)
+        stats = run_plan(plan, store, workers=workers, scheduler=scheduler, dask_local=dask_local, progress=progress)
+        table, _ = assemble(plan.points, store, sweep_seed=seed, theory=theory)
+    return table, stats
+
+
+@dataclasses.dataclass
+class SweepPlan:
+    """The work of a sweep, validated (:func:`plan_sweep`).
+
+    Attributes
+    ----------
+    points : list of tuple
+        Per distinct point, in order: ``(key, seed, mixture kwargs, settings, tasks)`` (:func:`point_tasks`).
+    tasks : list of runkit.tasks.Task
+        The replica blocks of all points.
+    seed : int
+        The sweep seed.
+    """
+
+    points: list
+    tasks: list
+    seed: int
+
+    def blocks_done(self, store) -> int:
+        """How many of the plan's replica blocks are finished in ``store``."""
+        return sum(1 for t in self.tasks if store.has(t.key))
+
+
+def plan_sweep(points, settings=None, *, seed: int = _defaults.SWEEP_SEED, replicas_per_task=None,
+               max_steps=None) -> SweepPlan:
+    """Validate every point and setting and make the replica blocks (tasks) of a sweep; nothing runs.
+
+    Parameters as :func:`esmc_sweep`; ``max_steps`` as :func:`esmc.simulate` (not part of the keys).
+    Equal points are planned once.
+
+    Raises
+    ------
+    ValueError
+        For an unknown setting, a bad point (named), no points.
     """
     sim_settings = dict(DEFAULT_SETTINGS)
     for k, v in (settings or {}).items():
@@ -334,7 +436,7 @@ def esmc_sweep(points, *, settings=None, seed: int = 1, replicas_per_task=None, 
         sim_settings[k] = v
     info, seen, tasks = [], set(), []
     for p in points:
-        key, pseed, mix_kw, sim, ptasks = point_tasks(p, sim_settings, seed, replicas_per_task)
+        key, pseed, mix_kw, sim, ptasks = point_tasks(p, sim_settings, seed, replicas_per_task, max_steps=max_steps)
         if key in seen:
             continue
         seen.add(key)
@@ -342,12 +444,17 @@ def esmc_sweep(points, *, settings=None, seed: int = 1, replicas_per_task=None, 
         tasks.extend(ptasks)
     if not info:
         raise ValueError("the sweep has no points")
-    with tempfile.TemporaryDirectory(prefix="esmc-sweep-") as tmp:
-        store = _runner.ResultStore(tmp if results_dir is None else results_dir)
-        stats = _runner.run_tasks(tasks, store, workers=workers, scheduler=scheduler, dask_local=dask_local,
-                                  progress=progress, desc="esmc sweep")
-        table, _ = assemble(info, store, sweep_seed=seed, theory=theory)
-    return table, stats
+    return SweepPlan(info, tasks, seed)
+
+
+def run_plan(plan: SweepPlan, store, *, workers=None, scheduler=None, dask_local=None, progress=False):
+    """Compute the plan's blocks not yet in ``store`` (a :class:`ResultStore`); returns :class:`runkit.tasks.RunStats`.
+
+    ``workers, scheduler, dask_local, progress``: see :func:`runkit.tasks.run_tasks`.  An interrupt keeps
+    the finished blocks (:meth:`SweepPlan.blocks_done`).
+    """
+    return _gsweep.run_tasks(plan.tasks, store, workers=workers, scheduler=scheduler, dask_local=dask_local,
+                             progress=progress, desc="esmc sweep")
 
 
 def settings_from_spec(table: dict) -> tuple[dict, dict]:

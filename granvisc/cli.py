@@ -14,37 +14,26 @@ import sys
 
 import numpy as np
 
+from runkit import files as _files
+from runkit import signals as _signals
+
 from . import __version__
+from . import defaults as _defaults
 from . import status as _st
-from .defaults import FIG5_MIXTURE
+from .cli_args import add_mixture_args, mixture_kwargs
 from .mixture import Mixture
-from .viscosity import SONINE_RTOL, check_sonine, shear_viscosity
+from .sweep import DEFAULT_CHUNK
+from .sweep import SHORTHAND as SWEEPABLE
+from .viscosity import SONINE_RTOL, THERMOSTATS, check_sonine, shear_viscosity
 
 #: the default mixture (Fig. 5's point, shared with ``esmc run``): read by the arguments and their help
-DEFAULTS = dict(FIG5_MIXTURE)
-SWEEPABLE = ("mass_ratio", "size_ratio", "x1", "phi", "alpha")
-OUTPUT_COLUMNS = ("eta", "eta_kinetic", "eta_collisional", "zeta", "pressure")
-
-
-def _floats(text):
-    try:
-        return [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
+DEFAULTS = dict(_defaults.FIG5_MIXTURE)
 
 
 def _mixture_args(p):
-    g = p.add_argument_group("mixture (binary shorthand, or --masses/--diameters/--fractions for any s)")
-    g.add_argument("--mass-ratio", type=float, help=f"m1/m2 > 0 (default {DEFAULTS['mass_ratio']:g})")
-    g.add_argument("--size-ratio", type=float, help=f"sigma1/sigma2 > 0 (default {DEFAULTS['size_ratio']:g})")
-    g.add_argument("--x1", type=float, help=f"mole fraction of species 1 in [0, 1] (default {DEFAULTS['x1']:g})")
-    g.add_argument("--masses", type=_floats, help="comma-separated masses, e.g. 4,1,2")
-    g.add_argument("--diameters", type=_floats, help="comma-separated diameters")
-    g.add_argument("--fractions", type=_floats, help="comma-separated mole fractions (sum 1)")
-    g.add_argument("--phi", type=float, help=f"total solid fraction in [0, 0.6) (default {DEFAULTS['phi']:g})")
-    g.add_argument("--alpha", type=float, help=f"restitution coefficient in (0, 1] (default {DEFAULTS['alpha']:g})")
+    add_mixture_args(p, DEFAULTS)
     t = p.add_argument_group("theory")
-    t.add_argument("--thermostat", choices=("driven", "free"), default="driven",
+    t.add_argument("--thermostat", choices=tuple(THERMOSTATS), default=_defaults.THERMOSTAT,
                    help="driven: Gaussian thermostat xi = zeta (default); free: free cooling, xi = 0")
     t.add_argument("--no-cumulants", action="store_true", help="set c_i = 0 (as CFD codes such as MFIX do)")
     t.add_argument("--cumulants", type=_int_arg, default=None, metavar="K",
@@ -88,8 +77,8 @@ def _theory_kwargs(a, spec_theory=None):
         if not 2 <= cumulants <= KMAX:
             raise ValueError(f"--cumulants must be an integer K in [2, {KMAX}] (a_2..a_K); got {cumulants}")
     else:
-        cumulants = th.get("cumulants", True)
-    sonine = a.sonine if a.sonine is not None else th.get("sonine", 1)
+        cumulants = th.get("cumulants", _defaults.CUMULANTS)
+    sonine = a.sonine if a.sonine is not None else th.get("sonine", _defaults.SONINE)
     rtol = a.rtol if a.rtol is not None else th.get("rtol", SONINE_RTOL)
     try:
         sonine, rtol = check_sonine(sonine, rtol)
@@ -110,23 +99,6 @@ def _theory_text(a, cumulants, sonine, rtol, r):
     return cum, order
 
 
-def _mixture_kwargs(a, overrides=None):
-    explicit = any(v is not None for v in (a.masses, a.diameters, a.fractions))
-    kw = {"phi": DEFAULTS["phi"] if a.phi is None else a.phi, "alpha": DEFAULTS["alpha"] if a.alpha is None else a.alpha}
-    if explicit:
-        if any(v is not None for v in (a.mass_ratio, a.size_ratio, a.x1)):
-            raise ValueError("give either --mass-ratio/--size-ratio/--x1 or --masses/--diameters/--fractions, not both")
-        for k in ("masses", "diameters", "fractions"):
-            if getattr(a, k) is not None:
-                kw[k] = getattr(a, k)
-    else:
-        for k in ("mass_ratio", "size_ratio", "x1"):
-            v = getattr(a, k)
-            kw[k] = DEFAULTS[k] if v is None else v
-    kw.update(overrides or {})
-    return kw
-
-
 def _describe_mixture(kw):
     if "mass_ratio" in kw:
         head = f"m1/m2 = {kw['mass_ratio']:g}, sigma1/sigma2 = {kw['size_ratio']:g}, x1 = {kw['x1']:g}"
@@ -140,7 +112,7 @@ def _fmt(v):
 
 
 def cmd_viscosity(a) -> int:
-    kw = _mixture_kwargs(a)
+    kw = mixture_kwargs(a, DEFAULTS)
     cumulants, sonine, rtol = _theory_kwargs(a)
     mix = Mixture(**kw)
     r = shear_viscosity(mix, thermostat=a.thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol)
@@ -213,11 +185,10 @@ def _sweep_base(a, spec):
 def cmd_sweep(a) -> int:
     from pathlib import Path
 
-    from . import runner
-    from .sweep import SpecError, load_spec, theory_sweep, write_table
+    from .sweep import ResultStore, SpecError, check_output_dir, load_spec, theory_sweep, write_table
     from .validate import strict_bool
 
-    spec = load_spec(a.spec) if a.spec else {}
+    spec = load_spec(a.spec, tables=("esmc",)) if a.spec else {}  # another program's table: refused below
     if spec.get("points"):
         raise SpecError("granvisc sweep takes a [grid] (explicit [[points]] are for esmc sweep)")
     if "esmc" in spec:
@@ -233,8 +204,8 @@ def cmd_sweep(a) -> int:
     unknown = set(th) - {"thermostat", "cumulants", "chunk", "sonine", "rtol"}
     if unknown:
         raise SpecError(f"unknown [theory] entries {sorted(unknown)}; allowed: thermostat, cumulants, chunk, sonine, rtol")
-    thermostat = a.thermostat or th.get("thermostat", "driven")
-    th_c = th.get("cumulants", True)
+    thermostat = a.thermostat or th.get("thermostat", _defaults.THERMOSTAT)
+    th_c = th.get("cumulants", _defaults.CUMULANTS)
     if not (isinstance(th_c, int) and not isinstance(th_c, bool) and th_c >= 2):
         th_c = strict_bool(th_c, "[theory] cumulants")
     th = {**th, "cumulants": th_c}
@@ -242,20 +213,18 @@ def cmd_sweep(a) -> int:
         cumulants, sonine, rtol = _theory_kwargs(a, th)
     except ValueError as e:
         raise SpecError(str(e)) from None
-    from .sweep import DEFAULT_CHUNK
-
     chunk = a.chunk if a.chunk is not None else th.get("chunk", DEFAULT_CHUNK)
     run = spec.get("run", {})
-    out = Path(a.out or spec.get("out", "sweep.csv"))
-    results = Path(a.results or run.get("results", str(out) + ".parts"))
+    out = Path(a.out or spec.get("out", _defaults.SWEEP_OUT))
+    results = Path(a.results or run.get("results", str(out) + _defaults.RESULTS_SUFFIX))
     # every output checked before any work (a bad path is one line, not a traceback after the sweep)
     if out.suffix.lower() == ".parquet":
-        raise runner.OutputError(f"--out {out}: give the CSV name; the .parquet file is written beside it")
-    runner.check_output_file(out, "--out")
-    runner.check_output_file(out.with_suffix(".parquet"), "--out (its .parquet)")
-    runner.check_output_dir(results, "--results")
-    if runner.output_target(out).resolve() == (results.resolve() if results.exists() else results.absolute()):
-        raise runner.OutputError(f"--out {out} and --results {results} are the same path")
+        raise _files.OutputError(f"--out {out}: give the CSV name; the .parquet file is written beside it")
+    _files.check_output_file(out, "--out")
+    _files.check_output_file(out.with_suffix(".parquet"), "--out (its .parquet)")
+    check_output_dir(results, "--results")
+    if _files.output_target(out).resolve() == (results.resolve() if results.exists() else results.absolute()):
+        raise _files.OutputError(f"--out {out} and --results {results} are the same path")
     base = _sweep_base(a, spec)
     table, stats = theory_sweep(
         base, grid, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol, chunk=chunk, results_dir=results,
@@ -264,10 +233,10 @@ def cmd_sweep(a) -> int:
         dask_local=a.dask_local if a.dask_local is not None else run.get("dask_local"),
         progress=None if a.progress is None else a.progress,
     )
-    runner.check_interrupt()
+    _signals.check_interrupt()
     files = write_table(table, out)
     if not a.keep_results:
-        runner.ResultStore(results).discard(stats.keys)  # only this sweep's block files; never anything else
+        ResultStore(results).discard(stats.keys)  # only this sweep's block files; never anything else
     ok = int(np.sum(table["status"] & _st.FATAL == 0))
     print(f"wrote {len(table['status'])} points ({ok} with a physical solution) to "
           + " and ".join(str(f) for f in files)
@@ -300,15 +269,16 @@ def build_parser():
     s.set_defaults(thermostat=None)
     s.add_argument("--param", type=_grid_spec, action="append", metavar="NAME=START:STOP:NUM",
                    help=f"swept parameter ({', '.join(SWEEPABLE)}), or NAME=v1,v2,...; repeat for a grid")
-    s.add_argument("--out", default=None, help="output CSV (written atomically; default sweep.csv)")
-    s.add_argument("--chunk", type=int, default=None, help="grid points per task (default 20000)")
+    s.add_argument("--out", default=None, help=f"output CSV (written atomically; default {_defaults.SWEEP_OUT})")
+    s.add_argument("--chunk", type=int, default=None, help=f"grid points per task (default {DEFAULT_CHUNK})")
     r = s.add_argument_group("where it runs")
     r.add_argument("--workers", type=int, default=None,
                    help="local worker processes (default: this process, whose Numba kernel uses all cores)")
     r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run on this Dask scheduler")
     r.add_argument("--dask-local", type=int, default=None, metavar="N",
                    help="start a Dask LocalCluster of N workers and run there")
-    r.add_argument("--results", default=None, help="folder of per-chunk results (default: OUT.parts)")
+    r.add_argument("--results", default=None,
+                   help=f"folder of per-chunk results (default: OUT{_defaults.RESULTS_SUFFIX})")
     r.add_argument("--keep-results", action="store_true", help="keep the per-chunk results after the table is written")
     r.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="progress bar (default: when stderr is a terminal)")
@@ -325,9 +295,9 @@ def main(argv=None) -> int:
     a = parser.parse_args(argv)
     if a.command is None:
         a = parser.parse_args(["viscosity"])
-    from .runner import Interrupted, _install_sigterm, _restore_sigterm, deferred_signals
+    from runkit.signals import Interrupted, deferred_signals, install_sigterm, restore_sigterm
 
-    previous = _install_sigterm()  # SIGTERM like Ctrl-C
+    previous = install_sigterm()  # SIGTERM like Ctrl-C
     try:
         if a.command == "sweep":  # signals at safe points only: never half way through writing a file
             with deferred_signals():
@@ -342,7 +312,7 @@ def main(argv=None) -> int:
     except ValueError as e:
         print(f"granvisc: error: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt as e:  # Ctrl-C, or SIGTERM during a sweep (runner.Interrupted)
+    except KeyboardInterrupt as e:  # Ctrl-C, or SIGTERM during a sweep (runkit.signals.Interrupted)
         import signal
 
         term = isinstance(e, Interrupted) and e.signum == signal.SIGTERM
@@ -359,7 +329,7 @@ def main(argv=None) -> int:
         print(f"granvisc: error: {e.strerror or e}" + (f": {e.filename}" if e.filename else ""), file=sys.stderr)
         return 2
     finally:
-        _restore_sigterm(previous)
+        restore_sigterm(previous)
 
 
 def _quiet_stdout():

@@ -1,16 +1,40 @@
-"""Default parameter points shared by granvisc and esmc, named after the figure of the paper they come from.
+"""The defaults of granvisc (the library's signatures, ``granvisc`` and its help texts read them here).
 
+The default point is named after the figure of the paper it comes from.
 Garzo & Montanero, PRE 67, 021204 (2003), Fig. 5: "the reduced shear viscosity eta* as a function of
 the solid fraction phi for m1/m2 = 4, sigma1/sigma2 = 1 and x1 = 1/2 and three different values of the
 restitution coefficient alpha: alpha = 0.9 (solid line and circles), alpha = 0.8 (dashed line and
 squares), and alpha = 0.7".  The figure sweeps phi and alpha; the default point is its solid curve
-(alpha = 0.9) at phi = 0.2 (the middle of its phi axis, a moderately dense mixture).
+(alpha = 0.9) at phi = 0.2 (the middle of its phi axis, a moderately dense mixture).  It is shared
+with esmc (``esmc.defaults``).
 """
 
 from __future__ import annotations
 
-__all__ = ["FIG5_MIXTURE"]
+__all__ = ["FIG5_MIXTURE", "MASS_RATIO", "SIZE_RATIO", "X1", "SHORTHAND", "THERMOSTAT", "CUMULANTS", "SONINE",
+           "CHUNK", "SWEEP_OUT", "RESULTS_SUFFIX"]
 
 #: Fig. 5's mixture (m1/m2 = 4, sigma1/sigma2 = 1, x1 = 1/2), on its alpha = 0.9 curve at phi = 0.2:
 #: keyword arguments of granvisc.Mixture.  The default of ``granvisc`` and of ``esmc run``.
 FIG5_MIXTURE = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
+
+#: :class:`granvisc.Mixture`'s binary shorthand where a parameter is not given (two equal species in
+#: equal numbers: m1/m2 = 1, sigma1/sigma2 = 1, x1 = 1/2); also a sweep's where its spec gives none.
+MASS_RATIO = 1.0
+SIZE_RATIO = 1.0
+X1 = 0.5
+#: The same, as keyword arguments of granvisc.Mixture.
+SHORTHAND = dict(mass_ratio=MASS_RATIO, size_ratio=SIZE_RATIO, x1=X1)
+
+#: Theory settings of ``granvisc viscosity``, ``granvisc sweep`` and :func:`granvisc.sweep.theory_sweep`:
+#: the Gaussian thermostat (xi = zeta), the cumulants c_i kept, the first Sonine approximation.
+THERMOSTAT = "driven"
+CUMULANTS = True
+SONINE = 1
+
+#: Grid points per theory sweep task: ~0.1 s of Numba work, few enough tasks to keep the overhead small.
+CHUNK = 20000
+#: The table ``granvisc sweep`` writes unless told (``--out``, the spec's ``out``).
+SWEEP_OUT = "sweep.csv"
+#: The per-task results folder of a sweep is its table's name with this appended (``--results``).
+RESULTS_SUFFIX = ".parts"

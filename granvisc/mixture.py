@@ -26,6 +26,7 @@ import warnings
 import numpy as np
 
 from . import contact as _contact
+from . import defaults as _defaults
 
 __all__ = ["Mixture", "GranviscWarning", "PHI_MAX", "PHI_WARN"]
 
@@ -121,8 +122,8 @@ class Mixture:
         The full symmetric matrix :math:`\\alpha_{ij}` instead of ``alpha``.
     mass_ratio, size_ratio, x1 : array_like, optional
         Binary shorthand: :math:`m_1/m_2 > 0`, :math:`\\sigma_1/\\sigma_2 > 0`,
-        :math:`x_1 \\in [0, 1]` (defaults 1, 1, 1/2 when the other shorthand
-        parameters are given).
+        :math:`x_1 \\in [0, 1]` (defaults 1, 1, 1/2, ``granvisc.defaults.SHORTHAND``,
+        when the other shorthand parameters are given).
     masses, diameters : sequence or array_like, shape (..., s), optional
         Masses [any mass unit] and diameters [any length unit], positive.
         A diameter list defaults to all ones, a mass list to all ones.
@@ -183,9 +184,9 @@ class Mixture:
                 "or masses/diameters/fractions, not both"
             )
         if shorthand or not explicit:
-            mr = _as_float_array(1.0 if mass_ratio is None else mass_ratio, "mass_ratio")
-            sr = _as_float_array(1.0 if size_ratio is None else size_ratio, "size_ratio")
-            xx = _as_float_array(0.5 if x1 is None else x1, "x1")
+            mr = _as_float_array(_defaults.MASS_RATIO if mass_ratio is None else mass_ratio, "mass_ratio")
+            sr = _as_float_array(_defaults.SIZE_RATIO if size_ratio is None else size_ratio, "size_ratio")
+            xx = _as_float_array(_defaults.X1 if x1 is None else x1, "x1")
             _check_range(mr, "mass_ratio", 0.0, np.inf, True, True)
             _check_range(sr, "size_ratio", 0.0, np.inf, True, True)
             _check_range(xx, "x1", 0.0, 1.0, False, False)

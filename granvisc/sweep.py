@@ -4,8 +4,10 @@ A sweep specification names fixed parameters, swept parameters (their outer
 product, the first one varying slowest) and/or explicit points, and the
 settings of the calculation.  The same specification format drives
 ``granvisc sweep`` (theory grids) and ``esmc sweep`` (simulations, see
-``esmc.sweep``); both run on :mod:`granvisc.runner` (local process pool,
-or a Dask cluster; per-task result files, resume, one tidy table).
+``esmc.sweep``, which adds its table to :data:`SPEC`); both run on the
+generic engine of :mod:`runkit` (:func:`runkit.tasks.run_tasks`: local process
+pool, or a Dask cluster; per-task result files in a :class:`ResultStore`,
+resume; one tidy table, :func:`write_table`).
 
 Specification file (TOML)::
 
@@ -34,27 +36,35 @@ Specification file (TOML)::
     rtol = 1e-4                 # tolerance of sonine = "auto"
     chunk = 20000               # grid points per task
 
-(``[esmc]`` holds the simulation settings; see ``esmc.sweep``.)
+(Other clients register their own tables, e.g. ``[esmc]``, the simulation settings of ``esmc.sweep``.)
 
 The theory sweep (:func:`theory_sweep`) evaluates
 :func:`granvisc.shear_viscosity` on chunks of the grid: a task is a chunk,
 not a point, since one vectorized call costs microseconds per point.  The
 Mixture arrays of the whole grid are built (and validated) once, by the
 process that drives the sweep; each chunk is a slice of them; the engine
-(Numba above 64 points) is chosen once for the whole grid, so that the
-chunked sweep gives bit for bit the numbers of one call on the whole grid.
+(``granvisc._engine.choose``: Numba from ``AUTO_NUMBA_MIN_COST``, 64 binary
+points) is chosen once for the whole grid, so that the chunked sweep gives bit
+for bit the numbers of one call on the whole grid.
 """
 
 from __future__ import annotations
 
 import math
 import tempfile
-from pathlib import Path
 
 import numpy as np
 
+from runkit import keys as _keys
+from runkit import store as _store
+from runkit import tables as _tables
+from runkit import tasks as _tasks
+from runkit.canonical import canonical
+from runkit.spec import SpecFormat
+
 from . import __version__
-from . import runner as _runner
+from . import defaults as _defaults
+from . import fields as _fields
 from . import status as _st
 from .mixture import Mixture
 from .validate import strict_bool
@@ -72,6 +82,13 @@ __all__ = [
     "theory_sweep",
     "theory_grid",
     "write_table",
+    "ResultStore",
+    "MARKER",
+    "SPEC",
+    "check_output_dir",
+    "provenance",
+    "run_tasks",
+    "INSTALL_EXTRA",
     "COLUMNS",
     "DEFAULT_CHUNK",
     "MAX_GRID_POINTS",
@@ -81,16 +98,15 @@ __all__ = [
     "check_grid_size",
 ]
 
-#: Theory outputs in the table (per species: gamma_i, c_i, eta_kinetic_i).
-COLUMNS = ("eta", "eta_kinetic", "eta_collisional", "zeta", "pressure")
+#: Theory outputs in the table (:data:`granvisc.fields.COLUMNS`; per species: gamma_i, c_i, eta_kinetic_i).
+COLUMNS = _fields.COLUMNS
 #: Binary-shorthand parameters (always present as table columns of a binary sweep).
 SHORTHAND = ("mass_ratio", "size_ratio", "x1", "phi", "alpha")
 #: Parameters of the per-species form that may be held fixed.
 EXPLICIT = ("masses", "diameters", "fractions")
-#: Grid points per theory task: ~0.1 s of Numba work, few enough tasks to keep the overhead small.
-DEFAULT_CHUNK = 20000
-#: Top-level tables and keys a specification file may have.
-SPEC_KEYS = ("out", "seed", "mixture", "grid", "points", "theory", "esmc", "run")
+#: Grid points per theory task (``granvisc.defaults.CHUNK``).
+DEFAULT_CHUNK = _defaults.CHUNK
+#: Keys a ``[run]`` table may have (where a sweep runs).
 RUN_KEYS = ("workers", "scheduler", "dask_local", "results")
 #: Keys a ``[mixture]`` table may have (the :class:`granvisc.Mixture` arguments a sweep takes).
 MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "alpha_ij",
@@ -103,6 +119,37 @@ MAX_GRID_POINTS = 20_000_000
 
 class SpecError(ValueError):
     """A sweep specification (file or flags) that cannot be run; the message names the entry."""
+
+
+#: Name of the file that marks a results folder of a sweep (of granvisc's and esmc's: kept for the folders on disk).
+MARKER = ".granvisc-results"
+#: How the errors of a missing optional dependency (Dask, pyarrow) say to install it.
+INSTALL_EXTRA = "pip install 'granvisc[dask]'"
+
+
+class ResultStore(_store.ResultStore):
+    """The results folder of a sweep (:class:`runkit.store.ResultStore`, marked by :data:`MARKER`)."""
+
+    MARKER = MARKER
+    OWNER = "granvisc"
+
+
+def check_output_dir(path, label: str = "results folder"):
+    """Check, before any work, that ``path`` can serve as a results folder (:func:`runkit.store.check_output_dir`)."""
+    return _store.check_output_dir(path, label, store=ResultStore)
+
+
+def provenance() -> dict:
+    """granvisc's version, the git revision of its checkout, Python, numpy, numba (stored with every result)."""
+    return _keys.provenance({"granvisc_version": __version__}, source=__file__)
+
+
+def run_tasks(tasks, store, **kw):
+    """:func:`runkit.tasks.run_tasks` with granvisc's provenance and install hint (keywords as there)."""
+    kw.setdefault("dask_install", INSTALL_EXTRA)
+    if kw.get("provenance_info") is None:
+        kw["provenance_info"] = provenance()
+    return _tasks.run_tasks(tasks, store, **kw)
 
 
 # -------------------------------------------------------------- values
@@ -186,35 +233,18 @@ def values_of(name: str, value) -> np.ndarray:
     raise SpecError(f"grid.{name}: expected a number, a list or {{start, stop, num}}; got {value!r}")
 
 
-def load_spec(path) -> dict:
-    """Read a TOML sweep specification; returns it as a dict (``grid`` values as arrays).
+#: The format of a sweep specification file: its top-level entries (in the order of the messages) and checks.
+#: Another client (``esmc.sweep``) extends a copy of it with its own table.
+SPEC = SpecFormat(SpecError)
+for _name, _kind in (("out", "any"), ("seed", "any"), ("mixture", "table"), ("grid", "table"), ("points", "any"),
+                     ("theory", "table"), ("run", "table")):
+    SPEC.register(_name, _kind)
+del _name, _kind
 
-    Raises
-    ------
-    SpecError
-        For a missing file, bad TOML, or unknown tables/keys (named).
-    """
-    try:
-        import tomllib
-    except ImportError:  # Python 3.10
-        try:
-            import tomli as tomllib
-        except ImportError:
-            raise SpecError("reading a TOML spec on Python 3.10 needs tomli: pip install tomli") from None
-    path = Path(path)
-    try:
-        with open(path, "rb") as fh:
-            spec = tomllib.load(fh)
-    except OSError as exc:
-        raise SpecError(f"cannot read the spec file {path}: {exc.strerror}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError(f"{path} is not valid TOML: {exc}") from None
-    unknown = set(spec) - set(SPEC_KEYS)
-    if unknown:
-        raise SpecError(f"{path}: unknown entries {sorted(unknown)}; allowed: {', '.join(SPEC_KEYS)}")
-    for table in ("mixture", "grid", "theory", "esmc", "run"):
-        if table in spec and not isinstance(spec[table], dict):
-            raise SpecError(f"{path}: [{table}] must be a table")
+
+@SPEC.check
+def _check_spec(spec: dict, path) -> None:
+    """The entries of the tables of this module (and the ``grid`` values as arrays)."""
     if "run" in spec:
         bad = set(spec["run"]) - set(RUN_KEYS)
         if bad:
@@ -229,7 +259,20 @@ def load_spec(path) -> dict:
         if v is not None and (not isinstance(v, str) or not v):
             raise SpecError(f"{path}: {k} must be a file name (a non-empty string); got {v!r}")
     spec["grid"] = {k: values_of(k, v) for k, v in spec.get("grid", {}).items()}
-    return spec
+
+
+def load_spec(path, tables=()) -> dict:
+    """Read a TOML sweep specification (:data:`SPEC`); returns it as a dict (``grid`` values as arrays).
+
+    ``tables`` names more top-level tables to accept (another program's, which the caller then
+    refuses with a pointer to that program); they are placed before ``[run]``.
+
+    Raises
+    ------
+    SpecError
+        For a missing file, bad TOML, or unknown tables/keys (named).
+    """
+    return (SPEC.extended(*tables, before="run") if tables else SPEC).load(path)
 
 
 PER_SPECIES = ("masses", "diameters", "fractions")
@@ -314,7 +357,7 @@ def _flat_mixture(base: dict, grid: dict):
                 params[k] = np.broadcast_to(np.asarray(kw[k], float), (N,)).copy()
     else:
         for k in SHORTHAND:
-            v = kw.get(k, {"mass_ratio": 1.0, "size_ratio": 1.0, "x1": 0.5}.get(k))
+            v = kw.get(k, _defaults.SHORTHAND.get(k))
             params[k] = np.broadcast_to(np.asarray(v, float), (N,)).copy()
     return mix, arrays, params
 
@@ -355,8 +398,9 @@ def _theory_chunk(phi, masses, diameters, fractions, alpha_ij, reference, contac
     return out
 
 
-def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulants: bool | int = True,
-                 sonine=1, rtol: float | None = None, chunk: int = DEFAULT_CHUNK, results_dir=None, workers: int | None = None,
+def theory_sweep(base: dict, grid: dict, *, thermostat: str = _defaults.THERMOSTAT,
+                 cumulants: bool | int = _defaults.CUMULANTS, sonine=_defaults.SONINE, rtol: float | None = None,
+                 chunk: int = DEFAULT_CHUNK, results_dir=None, workers: int | None = None,
                  scheduler: str | None = None, dask_local: int | None = None, progress=False):
     """Evaluate the theory on the outer product of ``grid`` (name -> values), other inputs from ``base``.
 
@@ -388,7 +432,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         pool only adds its start-up and the transfer of the chunks: 1e6 points
         take 3.8 s in process, 7.8 s in a pool of 2, on 2 cores).
     scheduler, dask_local, progress
-        See :func:`granvisc.runner.run_tasks`.
+        See :func:`runkit.tasks.run_tasks`.
 
     Returns
     -------
@@ -397,7 +441,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         (reduced units (60)-(61); per species ``gamma_1``, ``c_1``, ``eta_kinetic_1``, ...),
         ``sonine``, ``truncation_error``, ``thermostat``, ``cumulants``, ``status``, ``status_text`` and provenance
         (``granvisc_version``, ``git_revision``).  No physical solution: NaN.
-    stats : granvisc.runner.RunStats
+    stats : runkit.tasks.RunStats
 
     Raises
     ------
@@ -427,7 +471,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
     mix, arrays, params = _flat_mixture(base, grid)
     N = mix.size
     engine = _engine.choose("auto", N, mix.s)
-    spec_key = _runner.canonical({
+    spec_key = canonical({
         "kind": "granvisc-theory", "version": __version__, "base": base,
         "grid": {k: np.asarray(v, float).tolist() for k, v in grid.items()},
         "thermostat": thermostat, "cumulants": cumulants, "chunk": int(chunk), "engine": engine,
@@ -440,16 +484,16 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
         args = {k: v[lo:hi] for k, v in arrays.items()}
         args.update(reference=list(mix.reference), contact=contact, thermostat=thermostat, cumulants=cumulants,
                     engine=engine, sonine=sonine, rtol=rtol)
-        tasks.append(_runner.Task(key=_runner.key_of({**spec_key, "chunk_index": i}), func="granvisc.sweep:_theory_chunk",
-                                  args=args, cost=hi - lo, weight=hi - lo))
-    prov = _runner.provenance()
+        tasks.append(_tasks.Task(key=_keys.key_of({**spec_key, "chunk_index": i}), func="granvisc.sweep:_theory_chunk",
+                                 args=args, cost=hi - lo, weight=hi - lo))
+    prov = provenance()
     with tempfile.TemporaryDirectory(prefix="granvisc-sweep-") as tmp:
-        store = _runner.ResultStore(tmp if results_dir is None else results_dir)
+        store = ResultStore(tmp if results_dir is None else results_dir)
         if workers is None and scheduler is None and dask_local is None:
             workers = 1  # in this process, all Numba threads
         run = dict(workers=workers, scheduler=scheduler, dask_local=dask_local, progress=progress,
                    desc="granvisc sweep", provenance_info=prov, validate=_check_chunk)
-        stats = _runner.run_tasks(tasks, store, **run)
+        stats = run_tasks(tasks, store, **run)
         parts = {}
         for attempt in range(2):  # a block removed or damaged meanwhile (another writer): computed once more
             missing = []
@@ -465,7 +509,7 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
             if not missing:
                 break
             if attempt == 0:
-                _runner.run_tasks(missing, store, **{**run, "progress": False})
+                run_tasks(missing, store, **{**run, "progress": False})
         else:
             raise RuntimeError(f"the results of {len(missing)} block(s) in {store.directory} were removed or damaged "
                                "while the sweep ran (another process writing the same results folder?)")
@@ -491,7 +535,8 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = "driven", cumulant
     return table, stats
 
 
-def theory_grid(base: dict, params: dict, thermostat="driven", cumulants=True, sonine=1, rtol=None) -> dict:
+def theory_grid(base: dict, params: dict, thermostat=_defaults.THERMOSTAT, cumulants=_defaults.CUMULANTS,
+                sonine=_defaults.SONINE, rtol=None) -> dict:
     """The table of :func:`theory_sweep` computed in this process (no pool, no result files)."""
     table, _ = theory_sweep(base, params, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
                             chunk=max(1, _grid_size(params)), workers=1)
@@ -503,5 +548,6 @@ def _grid_size(grid) -> int:
 
 
 def write_table(table: dict, path, **kw):
-    """Write a column dict as CSV (and Parquet where pyarrow is installed), atomically; see :func:`granvisc.runner.write_table`."""
-    return _runner.write_table(table, path, **kw)
+    """Write a column dict as CSV (and Parquet where pyarrow is installed), atomically; see :func:`runkit.tables.write_table`."""
+    kw.setdefault("install", INSTALL_EXTRA)
+    return _tables.write_table(table, path, **kw)

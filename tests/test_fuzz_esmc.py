@@ -58,7 +58,7 @@ class Reached(Exception):
 @contextlib.contextmanager
 def _stubbed(where):
     """Replace the simulation (``A._execute``) and the sweep engine by the sentinel."""
-    from granvisc import runner
+    from runkit import tasks as runner
 
     def reach(*a, **k):
         raise Reached

@@ -25,7 +25,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import granvisc as gv
-from granvisc import cli, runner
+from granvisc import cli
+from granvisc.sweep import MARKER
+from runkit.files import OutputError
+from runkit.store import ResultWarning
 from granvisc import status as gst
 from granvisc.sweep import theory_sweep
 
@@ -225,7 +228,7 @@ def test_crafted_theory_blocks_are_recomputed(tmp_path, reference_sweep, kind):
     grid, ref, blocks = reference_sweep
     r = tmp_path / "r"
     r.mkdir()
-    (r / runner.MARKER).write_text("x")
+    (r / MARKER).write_text("x")
     names = sorted(blocks)
     for n in names:
         (r / n).write_bytes(blocks[n])
@@ -233,12 +236,12 @@ def test_crafted_theory_blocks_are_recomputed(tmp_path, reference_sweep, kind):
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         table, stats = theory_sweep(BASE, grid, chunk=2, results_dir=r, workers=1)
-    damaged = [w for w in rec if issubclass(w.category, runner.ResultWarning)]
+    damaged = [w for w in rec if issubclass(w.category, ResultWarning)]
     if kind == "flipped" and not damaged:  # a flipped byte inside stored padding can be harmless
         assert stats.computed == 0
     else:
         assert len(damaged) == 1 and names[0] in str(damaged[0].message) and stats.computed == 1
-    assert not [w for w in rec if not issubclass(w.category, runner.ResultWarning)]
+    assert not [w for w in rec if not issubclass(w.category, ResultWarning)]
     for k in ("eta", "zeta", "gamma_2", "status"):
         np.testing.assert_array_equal(table[k], ref[k])
 
@@ -248,7 +251,7 @@ def test_non_files_named_like_blocks_are_missing_not_hangs(tmp_path, reference_s
     grid, ref, blocks = reference_sweep
     r = tmp_path / "r"
     r.mkdir()
-    (r / runner.MARKER).write_text("x")
+    (r / MARKER).write_text("x")
     names = sorted(blocks)
     for n in names[1:]:
         (r / n).write_bytes(blocks[n])
@@ -263,7 +266,7 @@ def test_non_files_named_like_blocks_are_missing_not_hangs(tmp_path, reference_s
         victim.symlink_to("/dev/zero")
     try:
         table, stats = theory_sweep(BASE, grid, chunk=2, results_dir=r, workers=1)
-    except runner.OutputError as e:  # a non-file is never replaced by the block: one clear error naming it
+    except OutputError as e:  # a non-file is never replaced by the block: one clear error naming it
         assert kind != "dangling_symlink" and names[0] in str(e)
         return
     assert kind == "dangling_symlink"  # written through: the link's target is created

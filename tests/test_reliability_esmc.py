@@ -57,7 +57,7 @@ def no_simulation(monkeypatch):
         raise AssertionError("the simulation started before the bad input was refused")
 
     monkeypatch.setattr(A, "_execute", refuse)
-    from granvisc import runner
+    from runkit import tasks as runner
 
     monkeypatch.setattr(runner, "run_tasks", refuse)
 

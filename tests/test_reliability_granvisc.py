@@ -14,13 +14,17 @@ import stat
 import subprocess
 import sys
 import time
-import warnings
 
 import numpy as np
 import pytest
 
 import granvisc as gv
-from granvisc import _engine, cli, runner
+from granvisc import _engine, cli
+from granvisc.sweep import MARKER, ResultStore
+from runkit import tasks as engine
+from runkit.files import OutputError, atomic_write
+from runkit.keys import key_of
+from runkit.store import ResultWarning
 from granvisc import status as gst
 from granvisc.sweep import MAX_GRID_POINTS, SpecError, load_spec, theory_sweep
 from granvisc.validate import strict_bool
@@ -58,13 +62,13 @@ def test_1_the_table_inside_its_results_folder_survives(tmp_path, capsys):
 
 
 def test_1_discard_deletes_only_the_store_files(tmp_path):
-    store = runner.ResultStore(tmp_path / "r")
+    store = ResultStore(tmp_path / "r")
     store.claim()
     store.save("0123456789abcdef0123", {"v": 1})
     (tmp_path / "r" / "notes.txt").write_text("mine")
     (tmp_path / "r" / "0123456789abcdef0123.json.bak").write_text("mine too")
     store.discard()
-    assert sorted(p.name for p in (tmp_path / "r").iterdir()) == [runner.MARKER, "0123456789abcdef0123.json.bak",
+    assert sorted(p.name for p in (tmp_path / "r").iterdir()) == [MARKER, "0123456789abcdef0123.json.bak",
                                                                    "notes.txt"]
 
 
@@ -78,8 +82,8 @@ def test_2_a_device_or_fifo_is_never_replaced(tmp_path, capsys):
     if os.path.exists("/dev/full"):
         assert cli.main([*SWEEP, "--out", "/dev/full", "--results", str(tmp_path / "r")]) == 2
         assert stat.S_ISCHR(os.lstat("/dev/full").st_mode)
-    with pytest.raises(runner.OutputError, match="not a regular file"):
-        runner.atomic_write(fifo, b"x")
+    with pytest.raises(OutputError, match="not a regular file"):
+        atomic_write(fifo, b"x")
 
 
 def test_2_a_symlink_is_written_through(tmp_path, capsys):
@@ -101,7 +105,7 @@ def test_2_a_failed_write_leaves_the_target_and_no_temporary_file(tmp_path, monk
 
     monkeypatch.setattr(os, "fsync", boom)
     with pytest.raises(OSError):
-        runner.atomic_write(target, b"new")
+        atomic_write(target, b"new")
     assert target.read_text() == "old" and sorted(p.name for p in tmp_path.iterdir()) == ["t.csv"]
 
 
@@ -109,7 +113,7 @@ def test_2_a_failed_write_leaves_the_target_and_no_temporary_file(tmp_path, monk
 def test_small_created_files_follow_the_umask(tmp_path, mask):
     old = os.umask(mask)
     try:
-        runner.atomic_write(tmp_path / "f.csv", b"x")
+        atomic_write(tmp_path / "f.csv", b"x")
     finally:
         os.umask(old)
     assert stat.S_IMODE(os.stat(tmp_path / "f.csv").st_mode) == 0o666 & ~mask  # what open(..., "w") would give
@@ -119,7 +123,7 @@ def test_small_a_replaced_file_keeps_its_mode(tmp_path):
     f = tmp_path / "f.csv"
     f.write_text("old")
     os.chmod(f, 0o640)
-    runner.atomic_write(f, b"new")
+    atomic_write(f, b"new")
     assert stat.S_IMODE(os.stat(f).st_mode) == 0o640
 
 
@@ -325,7 +329,7 @@ def test_9_damaged_blocks_count_as_missing_with_a_warning(tmp_path):
     r = tmp_path / "r"
     theory_sweep(BASE, grid, chunk=2, results_dir=r, workers=1)
     damaged = _corrupt_all(r)
-    with pytest.warns(runner.ResultWarning) as rec:
+    with pytest.warns(ResultWarning) as rec:
         table, stats = theory_sweep(BASE, grid, chunk=2, results_dir=r, workers=1)
     assert sorted(f.name for f in damaged[:2]) == sorted(
         next(f.name for f in damaged if f.name in str(w.message)) for w in rec)  # each warning names its file
@@ -344,21 +348,21 @@ def test_9_a_block_of_the_wrong_shape_is_recomputed(tmp_path):
     arrays["eta"] = arrays["eta"][:1]  # a crafted, loadable block with one row missing
     with open(f, "wb") as fh:
         np.savez(fh, **arrays)
-    with pytest.warns(runner.ResultWarning, match="eta"):
+    with pytest.warns(ResultWarning, match="eta"):
         table, stats = theory_sweep(BASE, grid, chunk=2, results_dir=r, workers=1)
     np.testing.assert_array_equal(table["eta"], ref["eta"])
 
 
 def test_9_the_generic_runner_recomputes_damaged_json_blocks(tmp_path):
     """The ESMC sweep's blocks are JSON documents in the same store: the runner handles them alike."""
-    store = runner.ResultStore(tmp_path / "r")
-    tasks = [runner.Task(key=runner.key_of({"i": i}), func="json:loads", args={"s": json.dumps({"v": i})})
+    store = ResultStore(tmp_path / "r")
+    tasks = [engine.Task(key=key_of({"i": i}), func="json:loads", args={"s": json.dumps({"v": i})})
              for i in range(3)]
-    runner.run_tasks(tasks, store, workers=1, progress=False)
+    engine.run_tasks(tasks, store, workers=1, progress=False)
     (tmp_path / "r" / f"{tasks[0].key}.json").write_text('{"result": {"v"')
     (tmp_path / "r" / f"{tasks[1].key}.json").write_bytes(b"\xff\xfe garbage")
-    with pytest.warns(runner.ResultWarning) as rec:
-        stats = runner.run_tasks(tasks, store, workers=1, progress=False)
+    with pytest.warns(ResultWarning) as rec:
+        stats = engine.run_tasks(tasks, store, workers=1, progress=False)
     assert stats.computed == 2 and len(rec) == 2
     assert [store.load(t.key)[0]["v"] for t in tasks] == [0, 1, 2]
 
@@ -464,7 +468,7 @@ def test_13_a_huge_grid_is_refused_before_allocating(capsys):
 
 def test_13_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, capsys, monkeypatch):
     pytest.importorskip("dask.distributed")
-    monkeypatch.setattr(runner, "DASK_CONNECT_TIMEOUT_S", 1.0)
+    monkeypatch.setattr(engine, "DASK_CONNECT_TIMEOUT_S", 1.0)
     t0 = time.perf_counter()
     assert cli.main([*SWEEP, "--out", str(tmp_path / "x.csv"), "--scheduler", "tcp://127.0.0.1:1"]) == 2
     assert time.perf_counter() - t0 < 30  # 1 s connect timeout plus Dask's start-up

@@ -1,4 +1,4 @@
-"""Sweeps (granvisc.runner, granvisc sweep, esmc sweep): chunks, keys and seeds, resume, Dask, the table.
+"""Sweeps (runkit engine, granvisc sweep, esmc sweep): chunks, keys and seeds, resume, Dask, the table.
 
 What is checked against what:
 
@@ -28,7 +28,10 @@ import numpy as np
 import pytest
 
 import granvisc as gv
-from granvisc import cli, runner
+from esmc.sweep import derive_seed
+from granvisc import cli
+from runkit.keys import key_of
+from runkit.tasks import DaskUnavailable
 from granvisc.sweep import SpecError, load_spec, parse_param, theory_sweep
 
 BASE = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
@@ -51,16 +54,16 @@ def _rows(path):
 
 # ------------------------------------------------------------ keys, seeds
 def test_keys_and_seeds_are_pure_functions_of_the_parameters():
-    a = runner.key_of({"x": 1.0, "y": [1, 2], "z": {"b": 2, "a": 1}})
-    b = runner.key_of({"z": {"a": 1, "b": 2}, "y": (1, 2), "x": np.float64(1.0)})
+    a = key_of({"x": 1.0, "y": [1, 2], "z": {"b": 2, "a": 1}})
+    b = key_of({"z": {"a": 1, "b": 2}, "y": (1, 2), "x": np.float64(1.0)})
     assert a == b  # order of keys, tuple vs list, numpy scalars do not matter
-    assert runner.key_of({"x": 1.0 + 1e-15}) != runner.key_of({"x": 1.0})
-    assert runner.key_of({"x": -0.0}) == runner.key_of({"x": 0.0})
-    s1 = runner.derive_seed(7, a)
-    assert s1 == runner.derive_seed(7, a) and 0 <= s1 < 2**63
-    assert len({runner.derive_seed(7, k) for k in ("p1", "p2", "p3")} | {runner.derive_seed(8, "p1")}) == 4
+    assert key_of({"x": 1.0 + 1e-15}) != key_of({"x": 1.0})
+    assert key_of({"x": -0.0}) == key_of({"x": 0.0})
+    s1 = derive_seed(7, a)
+    assert s1 == derive_seed(7, a) and 0 <= s1 < 2**63
+    assert len({derive_seed(7, k) for k in ("p1", "p2", "p3")} | {derive_seed(8, "p1")}) == 4
     with pytest.raises(ValueError, match="seed must be an integer in"):
-        runner.derive_seed(-1, a)
+        derive_seed(-1, a)
 
 
 def test_spec_values_and_errors(tmp_path):
@@ -152,7 +155,7 @@ def test_granvisc_sweep_cli_with_a_spec_file_and_flags(tmp_path, capsys):
 
 def test_dask_options_without_dask_are_one_clear_error(monkeypatch, tmp_path):
     monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import fails as if not installed
-    with pytest.raises(runner.DaskUnavailable, match=r"pip install 'granvisc\[dask\]'"):
+    with pytest.raises(DaskUnavailable, match=r"pip install 'granvisc\[dask\]'"):
         theory_sweep(BASE, {"alpha": [0.5, 0.6]}, dask_local=2)
     assert cli.main(["sweep", "--param", "alpha=0.5:1:3", "--out", str(tmp_path / "x.csv"), "--scheduler",
                      "tcp://127.0.0.1:1"]) == 2

@@ -117,7 +117,7 @@ def main(argv=None) -> int:
 
     try:
         from esmc.sweep import esmc_sweep, point_keys
-        from granvisc.runner import write_table
+        from granvisc.sweep import write_table
     except ImportError as exc:
         print(f"esmc_sweeps: esmc/granvisc are not importable ({exc}); nothing was run", file=sys.stderr)
         return 2
