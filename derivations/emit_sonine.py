@@ -26,6 +26,10 @@ NMAX_ELASTIC = 8
 
 THETA, A_, OPT, PRE = sp.symbols("theta A opt pre", positive=True)
 MU_IJ = sp.Symbol("mu_ij", positive=True)
+#: what every pair-core function computes first: theta = b_j/b_i, A = mu_ji (1 + alpha), opt = 1 + theta and
+#: the prefactor sqrt(pi) sqrt(1 + theta) theta^(-1/2) b_i^(-1/2) of a core (derivations.sonine.Core)
+CORE_PRELUDE = (("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
+                ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1)))
 PAIR_ARGS = ((b1, "b_i"), (b2, "b_j"), (mu, "mu_ji"), (MU_IJ, "mu_ij"), (alpha, "alpha"))
 PAIR_DOC = """
     Parameters
@@ -75,8 +79,7 @@ def sonine_functions():
             f"    Returns a tuple of 2 N^2 values, N = {n}: T1[p][q] at index p*N + q (first slot, the\n"
             f"    J_ij[h_i, f_j] part of tau_ii^pq), then T2[p][q] at N^2 + p*N + q (second slot, tau_ij^pq);\n"
             f"    derivations.sonine.tau_first_slot_pair / tau_second_slot_pair.\n{PAIR_DOC}",
-            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
-                     ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
+            prelude=CORE_PRELUDE,
         ),
         Function(
             "tau_self", ((b1, "b"), (alpha, "alpha")), self_out,
@@ -160,16 +163,14 @@ def enskog_functions():
             f"    Returns {K} x {width} values, index (k - 1)*{width} + r: r = 0 the Maxwellian value, r = m - 1\n"
             f"    the coefficient of a_(i,m), r = {K - 1} + m - 1 that of a_(j,m)\n"
             f"    (derivations.sonine_enskog.moment_cores).\n{doc_args}",
-            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
-                     ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
+            prelude=CORE_PRELUDE,
         ),
         Function(
             "moments_quadratic", pair_args, quad,
             f"Coefficients of a_(i,m) a_(j,l) in the collision moments of moments_sonine, k = 1..{KQ}, m, l = 2..{KQ};\n"
             f"    index (k - 1)*{(KQ - 1) ** 2} + (m - 2)*{KQ - 1} + (l - 2) (derivations.sonine_enskog.quadratic_moment_cores).\n"
             f"{doc_args}",
-            prelude=(("theta", b2 / b1), ("A", mu * (1 + alpha)), ("opt", 1 + THETA),
-                     ("pre", sp.sqrt(sp.pi) * sp.sqrt(OPT / THETA) / sp.sqrt(b1))),
+            prelude=CORE_PRELUDE,
         ),
         Function(
             "maxwell_moments", (), tuple(M[k, m] for k in range(K + 1) for m in range(K + 1)),

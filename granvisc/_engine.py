@@ -1,24 +1,28 @@
-"""Load the per-point kernel as plain Python and as Numba-compiled code.
+"""The per-point kernel as plain Python and as Numba-compiled code.
 
-:mod:`granvisc._kernel` is one source file written in Numba's nopython subset.
-It is executed here twice, into two module objects: once with ``jit`` the
-identity (``python`` engine: no compilation, for a few points) and once with
-``jit = numba.njit(cache=True)`` (``numba`` engine: compiled on first use and
-cached on disk).  The one place that sets Numba options for the library.
+The kernel (:mod:`granvisc._kernel` and its homogeneous-state part
+:mod:`granvisc._kernel_state`) is plain Python in Numba's nopython subset, with
+ordinary imports.  The ``python`` engine is those modules as imported (no
+compilation, for a few points).  The ``numba`` engine executes the same source
+files once more, into modules of their own (``granvisc._kernel_state_numba``,
+``granvisc._kernel_numba``), and replaces every function there - the kernel's own
+and the generated pair functions it imports - by its ``numba.njit(cache=True)``
+compilation (compiled on first use and cached on disk), and ``prange`` by
+``numba.prange``.  The one place that sets Numba options for the library.
 """
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
+import inspect
 import os
 import sys
 from pathlib import Path
 
-from ._generated import fast as _fast
-from ._generated import monodisperse as _mono
-from ._generated import pairs as _pairs
-
-_KERNEL_FILE = Path(__file__).with_name("_kernel.py")
+_HERE = Path(__file__).parent
+#: the kernel's modules, in import order (each imports only the ones before it)
+KERNEL_MODULES = ("granvisc._kernel_state", "granvisc._kernel")
 _loaded = {}
 
 #: below this many binary points the plain-Python engine is used by ``engine="auto"``
@@ -28,64 +32,74 @@ AUTO_NUMBA_MIN_POINTS = 64
 #: Newton Jacobian takes s of them), so a single 100-species point (1e6) is far above it.
 AUTO_NUMBA_MIN_COST = AUTO_NUMBA_MIN_POINTS * 2**3
 
-
-def _identity_jit(fn=None, **_options):
-    if fn is None:
-        return lambda f: f
-    return fn
+#: Numba options of every compiled kernel function (a kernel module's ``NUMBA_OPTIONS`` adds to them)
+NUMBA_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 
 def _drop_stale_cache() -> None:
-    """Remove the kernel's Numba cache files when the kernel or the generated code changed.
+    """Remove the kernel's Numba cache files when the kernel or what it inlines changed.
 
     Numba re-validates a cached function against its own source file only; the
-    kernel inlines the generated pair functions, so a regenerated ``pairs.py``
-    would otherwise leave stale machine code in the cache.
+    kernel inlines the generated pair functions and the constants of
+    :mod:`granvisc.status` and :mod:`granvisc.fields`, so a change there would
+    otherwise leave stale machine code in the cache.
     """
     from runkit.numba_cache import drop_stale_cache
 
-    here = Path(__file__).parent
-    sources = (_KERNEL_FILE, here / "_generated" / "pairs.py", here / "_generated" / "monodisperse.py",
-               here / "_generated" / "fast.py", Path(__file__))
-    drop_stale_cache(sources, [here / "__pycache__", here / "_generated" / "__pycache__"],
-                     here / "__pycache__" / "granvisc-kernel.sha256")
+    sources = (_HERE / "_kernel.py", _HERE / "_kernel_state.py", _HERE / "_generated" / "pairs.py",
+               _HERE / "_generated" / "monodisperse.py", _HERE / "_generated" / "fast.py", _HERE / "status.py",
+               _HERE / "fields.py", Path(__file__))
+    drop_stale_cache(sources, [_HERE / "__pycache__", _HERE / "_generated" / "__pycache__"],
+                     _HERE / "__pycache__" / "granvisc-kernel.sha256")
 
 
-def _numba_jit(fn=None, **options):
+def _compiled_modules():
+    """The kernel's modules compiled by Numba: {plain module name: compiled twin}."""
     import numba
 
-    opts = {"cache": True, "nogil": True, "error_model": "numpy"}
-    opts.update(options)
-    if fn is None:
-        return lambda f: numba.njit(**opts)(f)
-    return numba.njit(**opts)(fn)
+    twins = {}  # plain module name -> its twin
+    compiled = {}  # (plain module name, function name) -> Numba dispatcher
 
+    def njit(fn, plain, extra):
+        key = (plain, fn.__name__)
+        if key not in compiled:
+            opts = dict(NUMBA_OPTIONS)
+            opts.update(extra.get(fn.__name__, {}))
+            compiled[key] = numba.njit(**opts)(fn)
+        return compiled[key]
 
-def _load(name: str, jit, prange):
-    modname = f"granvisc._kernel_{name}"
-    spec = importlib.util.spec_from_file_location(modname, _KERNEL_FILE)
-    mod = importlib.util.module_from_spec(spec)
-    # registered before execution: Numba's on-disk cache re-imports the module by name
-    sys.modules[modname] = mod
-    mod.jit = jit
-    mod.prange = prange
-    mod._pairs = _pairs
-    mod._mono = _mono
-    mod._fast = _fast
-    spec.loader.exec_module(mod)
-    return mod
+    for plain in KERNEL_MODULES:
+        source = importlib.import_module(plain)
+        name = f"{plain}_numba"
+        spec = importlib.util.spec_from_file_location(name, source.__file__)
+        mod = importlib.util.module_from_spec(spec)
+        # registered before execution: Numba's on-disk cache re-imports the module by name
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+        extra = getattr(mod, "NUMBA_OPTIONS", {})
+        for attr, value in list(vars(mod).items()):
+            if not inspect.isfunction(value):
+                continue
+            if value.__module__ == name:  # defined here: compiled with this twin's globals
+                setattr(mod, attr, njit(value, plain, extra))
+            elif value.__module__ in twins:  # imported from a kernel module before: that twin's function
+                setattr(mod, attr, compiled[(value.__module__, value.__name__)])
+            elif value.__module__.startswith("granvisc._generated."):  # a generated pair function
+                setattr(mod, attr, njit(value, value.__module__, {}))
+        if "prange" in vars(mod):
+            mod.prange = numba.prange
+        twins[plain] = mod
+    return twins
 
 
 def kernel(engine: str):
     """The kernel module for ``engine`` in {"python", "numba"}."""
     if engine not in _loaded:
         if engine == "python":
-            _loaded[engine] = _load("python", _identity_jit, range)
+            _loaded[engine] = importlib.import_module(KERNEL_MODULES[-1])
         elif engine == "numba":
-            import numba
-
             _drop_stale_cache()
-            _loaded[engine] = _load("numba", _numba_jit, numba.prange)
+            _loaded[engine] = _compiled_modules()[KERNEL_MODULES[-1]]
         else:
             raise ValueError(f"engine must be 'auto', 'python' or 'numba'; got {engine!r}")
     return _loaded[engine]

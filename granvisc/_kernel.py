@@ -1,10 +1,17 @@
 """Per-point solver: homogeneous state, kinetic system (46), collisional transfer (50).
 
-Written once, in the subset of Python that Numba compiles in nopython mode.
-:mod:`granvisc._engine` loads this file twice: as plain Python (``jit`` = the
-identity; for a handful of points, no compilation) and compiled by Numba (for
-arrays).  ``jit`` and the generated pair functions are injected into the module
-namespace by the loader; nothing here is imported directly.
+Written once, in the subset of Python that Numba compiles in nopython mode, with
+ordinary imports: imported as it is, this module is the plain-Python engine (for a
+handful of points, no compilation); :mod:`granvisc._engine` compiles the same source
+files (this one and :mod:`granvisc._kernel_state`) with ``numba.njit`` for the
+``numba`` engine.  The only name the compiled engine rebinds beyond the functions
+is :data:`prange` (``numba.prange`` there).
+
+Outputs are stored by name: the scalar outputs of a point go into a row at the
+columns of :mod:`granvisc.fields`, the status bits are those of
+:mod:`granvisc.status`, and every generated pair function is unpacked into locals
+named after its outputs (the ``OUTPUTS`` of the generated module, checked by
+``tests/test_kernel_names.py``).
 
 Units inside the kernel: the global temperature is T = 1, masses and diameters
 as given, and every collision frequency is divided by the total number density
@@ -13,588 +20,35 @@ n (so that phi = 0 is an ordinary point: frequencies are
 depend on n, and :math:`\\eta^k_i = x_iT_i^2\\hat X_i` stays finite).
 """
 
-# ruff: noqa: F821  (jit and the generated functions are injected by the loader)
-from math import exp, expm1, isfinite, pi, sqrt
+from math import isfinite, pi, sqrt
 
 import numpy as np
 
-# status bits (see granvisc.status)
-OK = 0
-NO_ROOT = 1
-SINGULAR = 2
-NEGATIVE_ETA_K = 4
-NOT_FINITE = 8
-LARGE_CUMULANT = 16
-NO_CONVERGENCE = 32
-NEGATIVE_ETA = 64
+from ._generated.fast import kinetic_pair, kinetic_self, viscosity_pair, viscosity_self
+from ._generated.monodisperse import cumulant as mono_cumulant
+from ._generated.monodisperse import reduced_cooling_rate as mono_cooling_rate
+from ._generated.monodisperse import reduced_viscosity as mono_viscosity
+from ._kernel_state import (B_, C_, D_, G_, KCOEF_, LM_, LOGT_, MAX_CUMULANT_SHIFT, MU_, NU_, NW1, NW2, RB_, RBIJ_,
+                            RHS_, SCALE_, SIG_, TAU_, X_, ZETA_, frequency_scale, homogeneous_eval, residual2, root_n,
+                            solve2, solve_linear)
+from .fields import ETA, ETA_COLLISIONAL, ETA_KINETIC, NSCALARS, PRESSURE, ZETA
+from .status import (LARGE_CUMULANT, LARGE_CUMULANT_THRESHOLD, NEGATIVE_ETA, NEGATIVE_ETA_K, NO_CONVERGENCE, NO_ROOT,
+                     NOT_FINITE, OK, SINGULAR)
 
-LARGE_C = 0.5  # |c_i| above this makes the first-Sonine truncation doubtful
+#: (the homogeneous-state names re-exported here are those the tests use on the kernel module)
+__all__ = ["solve_point", "solve_many", "NW1", "NW2", "NU_", "MU_", "SCALE_", "frequency_scale", "residual2",
+           "MAX_CUMULANT_SHIFT"]
 
-cooling_maxwell_pair = jit(_fast.cooling_maxwell_pair)
-cooling_maxwell_self = jit(_fast.cooling_maxwell_self)
-homogeneous_pair = jit(_fast.homogeneous_pair)
-homogeneous_self = jit(_fast.homogeneous_self)
-viscosity_pair = jit(_fast.viscosity_pair)
-viscosity_self = jit(_fast.viscosity_self)
-kinetic_pair = jit(_fast.kinetic_pair)
-kinetic_self = jit(_fast.kinetic_self)
-mono_cumulant = jit(_mono.cumulant)
-mono_cooling_rate = jit(_mono.reduced_cooling_rate)
-mono_viscosity = jit(_mono.reduced_viscosity)
+#: ``range`` here; ``numba.prange`` in the compiled engine (granvisc._engine)
+prange = range
 
-
-@jit
-def solve_linear(A, b, x, s):
-    """Solve A x = b (s x s) by Gaussian elimination with partial pivoting; A, b are overwritten.
-
-    The system is equilibrated first (each row, then each column, scaled to a largest
-    entry of 1; x is unscaled at the end), so that the singularity test - a pivot below
-    1e-14 of the equilibrated matrix - depends neither on the units of the equations
-    and unknowns nor on their order: the kinetic system (46) of a mass ratio 1e5 has
-    rows and columns 1e9 apart, and an unscaled test against the largest entry declared
-    it singular in one species order and not in the other.
-
-    Returns False when the matrix is singular to working precision.
-    """
-    cs = np.empty(s)
-    for i in range(s):
-        r = 0.0
-        for j in range(s):
-            r = max(r, abs(A[i, j]))
-        if r == 0.0 or not isfinite(r):
-            return False
-        for j in range(s):
-            A[i, j] /= r
-        b[i] /= r
-    for j in range(s):
-        c = 0.0
-        for i in range(s):
-            c = max(c, abs(A[i, j]))
-        if c == 0.0:
-            return False
-        cs[j] = c
-        for i in range(s):
-            A[i, j] /= c
-    for k in range(s):
-        p = k
-        for i in range(k + 1, s):
-            if abs(A[i, k]) > abs(A[p, k]):
-                p = i
-        if not (abs(A[p, k]) > 1e-14):
-            return False
-        if p != k:
-            for j in range(s):
-                t = A[k, j]
-                A[k, j] = A[p, j]
-                A[p, j] = t
-            t = b[k]
-            b[k] = b[p]
-            b[p] = t
-        for i in range(k + 1, s):
-            f = A[i, k] / A[k, k]
-            for j in range(k, s):
-                A[i, j] -= f * A[k, j]
-            b[i] -= f * b[k]
-    for i in range(s - 1, -1, -1):
-        acc = b[i]
-        for j in range(i + 1, s):
-            acc -= A[i, j] * x[j]
-        x[i] = acc / A[i, i]
-    for i in range(s):
-        x[i] /= cs[i]
-    return True
-
-
-# Work arrays.  W1 has shape (NW1, s), W2 (NW2, s, s); rows are named here.
-NW1 = 15
-NW2 = 9
-G_, C_, ZETA_, RHS_, B_, LOGT_, F_, FP_, TRIAL_, DL_, X_, Z0_, SCALE_, RB_, LM_ = range(15)
-NU_, A_, J_, TAU_, ZC_, MU_, RBIJ_, SIG_, D_ = 0, 1, 2, 3, 4, 5, 6, 7, 8
-
-
-@jit
-def homogeneous_eval(logt, m, x, alpha, s, cumulants, W1, W2):
-    """Fill gamma, c, zeta (rows of W1) for log-temperatures ``logt``.
-
-    gamma_i ∝ exp(logt_i) with sum x_i gamma_i = 1; b_i = m_i/(2 gamma_i) (T = 1);
-    ``W2[NU_]`` holds x_j sigma_ij^2 chi_ij (the collision frequencies per n).
-    zeta_i = sum_j nu_ij [z0 + z_i c_i + z_j c_j] ((35), cooling_rate_pair); with
-    cumulants the c_k solve the linear fourth-moment equations of (35)
-    (cumulant_equation_pair).  Self collisions use the ``*_self`` forms.  Returns
-    False if the cumulant system is singular.
-    """
-    gamma = W1[G_]
-    c = W1[C_]
-    zeta = W1[ZETA_]
-    b = W1[B_]
-    rb = W1[RB_]
-    nu = W2[NU_]
-    mu = W2[MU_]
-    rbij = W2[RBIJ_]
-    tot = 0.0
-    for k in range(s):
-        gamma[k] = exp(logt[k])
-        tot += x[k] * gamma[k]
-    for k in range(s):
-        gamma[k] = gamma[k] / tot
-        b[k] = 0.5 * m[k] / gamma[k]
-        rb[k] = sqrt(b[k])
-        zeta[k] = 0.0
-        c[k] = 0.0
-    Dm = W2[D_]
-    for i in range(s):
-        Dm[i, i] = 0.0
-        for j in range(i + 1, s):
-            rbij[i, j] = sqrt(b[i] + b[j])
-            rbij[j, i] = rbij[i, j]
-            # D_ij = mu_ij b_j - mu_ji b_i = m_i m_j (T_i - T_j) / (2 (m_i + m_j) T_i T_j), with
-            # T_i - T_j = exp(l_j) expm1(l_i - l_j) / tot free of cancellation
-            dg = exp(logt[j]) * expm1(logt[i] - logt[j]) / tot
-            Dm[i, j] = 0.5 * m[i] * mu[j, i] * dg / (gamma[i] * gamma[j])
-            Dm[j, i] = -Dm[i, j]
-    if not cumulants:
-        for i in range(s):
-            for j in range(s):
-                w = nu[i, j]
-                if w == 0.0:
-                    continue
-                if i == j:
-                    zeta[i] += w * cooling_maxwell_self(b[i], alpha[i, i], rb[i])
-                else:
-                    zeta[i] += w * cooling_maxwell_pair(b[i], b[j], mu[j, i], alpha[i, j], mu[i, j], Dm[i, j], rb[i],
-                                                        rb[j], rbij[i, j])
-        return True
-    A = W2[A_]
-    Zc = W2[ZC_]
-    rhs = W1[RHS_]
-    Z0 = W1[Z0_]
-    for k in range(s):
-        rhs[k] = 0.0
-        Z0[k] = 0.0
-        for j in range(s):
-            A[k, j] = 0.0
-            Zc[k, j] = 0.0
-    for i in range(s):
-        for j in range(s):
-            w = nu[i, j]
-            if w == 0.0:
-                continue
-            if i == j:
-                z0, zc, e0, ec = homogeneous_self(b[i], alpha[i, i], rb[i])
-                Z0[i] += w * z0
-                Zc[i, i] += w * zc
-                A[i, i] += w * ec
-                rhs[i] -= w * e0
-            else:
-                z0, zi, zj, e0, ei, ej = homogeneous_pair(b[i], b[j], mu[j, i], alpha[i, j], mu[i, j], Dm[i, j], rb[i],
-                                                          rb[j], rbij[i, j])
-                Z0[i] += w * z0
-                Zc[i, i] += w * zi
-                Zc[i, j] += w * zj
-                A[i, i] += w * ei
-                A[i, j] += w * ej
-                rhs[i] -= w * e0
-    ok = solve_linear(A, rhs, c, s)
-    if not ok:
-        for k in range(s):
-            c[k] = 0.0
-    for i in range(s):
-        acc = Z0[i]
-        for k in range(s):
-            acc += Zc[i, k] * c[k]
-        zeta[i] = acc
-    return ok
-
-
-@jit
-def frequency_scale(m, nu, s):
-    """A collision frequency (per n, T = 1) that does not vanish when the cooling rates do."""
-    f = 0.0
-    for i in range(s):
-        for j in range(s):
-            f += nu[i, j] * sqrt(1.0 / m[i] + 1.0 / m[j])
-    return f
-
-
-# ------------------------------------------------------------------ two species
-@jit
-def state2(r, m, x, alpha, cumulants, W1, W2, store):
-    """Binary homogeneous state at r = ln(T_1/T_2): the scalar specialisation of homogeneous_eval.
-
-    Same pair terms and the same equations (an explicit 2 x 2 solve of the
-    fourth-moment equations); returns (zeta_1 - zeta_2)/frequency scale, NaN if
-    the cumulant system is singular.  With ``store`` the state (gamma, b, sqrt b,
-    c, zeta) is written into W1/W2 for the first-order stage.
-    """
-    nu = W2[NU_]
-    mu = W2[MU_]
-    e = exp(r)
-    g1 = 1.0 / (x[0] * e + x[1])
-    g0 = e * g1
-    b0 = 0.5 * m[0] / g0
-    b1 = 0.5 * m[1] / g1
-    rb0 = sqrt(b0)
-    rb1 = sqrt(b1)
-    r01 = sqrt(b0 + b1)
-    # D_01 = mu_01 b_1 - mu_10 b_0 = m_0 m_1 (T_0 - T_1)/(2 (m_0 + m_1) T_0 T_1), T_0 - T_1 = expm1(r) g1
-    D01 = 0.5 * m[0] * mu[1, 0] * expm1(r) * g1 / (g0 * g1)
-    c0 = 0.0
-    c1 = 0.0
-    ok = True
-    if not cumulants:
-        z0 = nu[0, 0] * cooling_maxwell_self(b0, alpha[0, 0], rb0) + nu[0, 1] * cooling_maxwell_pair(
-            b0, b1, mu[1, 0], alpha[0, 1], mu[0, 1], D01, rb0, rb1, r01)
-        z1 = nu[1, 1] * cooling_maxwell_self(b1, alpha[1, 1], rb1) + nu[1, 0] * cooling_maxwell_pair(
-            b1, b0, mu[0, 1], alpha[0, 1], mu[1, 0], -D01, rb1, rb0, r01)
-    else:
-        sz0, szc0, se0, sec0 = homogeneous_self(b0, alpha[0, 0], rb0)
-        sz1, szc1, se1, sec1 = homogeneous_self(b1, alpha[1, 1], rb1)
-        pz0, pzi0, pzj0, pe0, pei0, pej0 = homogeneous_pair(b0, b1, mu[1, 0], alpha[0, 1], mu[0, 1], D01, rb0, rb1,
-                                                             r01)
-        qz0, qzi0, qzj0, qe0, qei0, qej0 = homogeneous_pair(b1, b0, mu[0, 1], alpha[0, 1], mu[1, 0], -D01, rb1, rb0,
-                                                             r01)
-        a00 = nu[0, 0] * sec0 + nu[0, 1] * pei0
-        a01 = nu[0, 1] * pej0
-        a10 = nu[1, 0] * qej0
-        a11 = nu[1, 1] * sec1 + nu[1, 0] * qei0
-        h0 = -(nu[0, 0] * se0 + nu[0, 1] * pe0)
-        h1 = -(nu[1, 1] * se1 + nu[1, 0] * qe0)
-        det = a00 * a11 - a01 * a10
-        if abs(det) <= 1e-14 * (abs(a00 * a11) + abs(a01 * a10)):
-            ok = False
-        else:
-            c0 = (h0 * a11 - a01 * h1) / det
-            c1 = (a00 * h1 - a10 * h0) / det
-        z0 = nu[0, 0] * (sz0 + szc0 * c0) + nu[0, 1] * (pz0 + pzi0 * c0 + pzj0 * c1)
-        z1 = nu[1, 1] * (sz1 + szc1 * c1) + nu[1, 0] * (qz0 + qzi0 * c1 + qzj0 * c0)
-    if store:
-        W1[G_, 0] = g0
-        W1[G_, 1] = g1
-        W1[B_, 0] = b0
-        W1[B_, 1] = b1
-        W1[RB_, 0] = rb0
-        W1[RB_, 1] = rb1
-        W2[RBIJ_, 0, 1] = r01
-        W2[RBIJ_, 1, 0] = r01
-        W2[D_, 0, 1] = D01
-        W2[D_, 1, 0] = -D01
-        W1[C_, 0] = c0
-        W1[C_, 1] = c1
-        W1[ZETA_, 0] = z0
-        W1[ZETA_, 1] = z1
-        W1[LOGT_, 0] = r
-        W1[LOGT_, 1] = 0.0
-    if not ok:
-        return np.nan
-    return (z0 - z1) / W1[SCALE_, 0]
-
-
-@jit
-def residual2(r, m, x, alpha, cumulants, W1, W2):
-    """(zeta_1 - zeta_2)/frequency scale at r = ln(T_1/T_2); NaN if the cumulant system is singular.
-
-    Stores the state: the root searches return the last point they evaluated,
-    so W1/W2 then hold the state at the root without another evaluation.
-    """
-    return state2(r, m, x, alpha, cumulants, W1, W2, True)
-
-
-@jit
-def _brent(a, fa, bb, fb, m, x, alpha, cumulants, W1, W2, tol, maxit):
-    """Brent's method on [a, bb] with fa*fb < 0; returns (root, converged)."""
-    cc = a
-    fc = fa
-    d = bb - a
-    e = d
-    for _ in range(maxit):
-        if fb * fc > 0.0:
-            cc = a
-            fc = fa
-            d = bb - a
-            e = d
-        if abs(fc) < abs(fb):
-            a = bb
-            bb = cc
-            cc = a
-            fa = fb
-            fb = fc
-            fc = fa
-        tol1 = 4.0e-16 * abs(bb) + 0.5 * tol  # relative (the root may be tiny near alpha = 1)
-        xm = 0.5 * (cc - bb)
-        if abs(xm) <= tol1 or fb == 0.0:
-            return bb, True
-        if abs(e) >= tol1 and abs(fa) > abs(fb):
-            s_ = fb / fa
-            if a == cc:
-                p = 2.0 * xm * s_
-                q = 1.0 - s_
-            else:
-                q = fa / fc
-                r = fb / fc
-                p = s_ * (2.0 * xm * q * (q - r) - (bb - a) * (r - 1.0))
-                q = (q - 1.0) * (r - 1.0) * (s_ - 1.0)
-            if p > 0.0:
-                q = -q
-            p = abs(p)
-            if 2.0 * p < min(3.0 * xm * q - abs(tol1 * q), abs(e * q)):
-                e = d
-                d = p / q
-            else:
-                d = xm
-                e = d
-        else:
-            d = xm
-            e = d
-        a = bb
-        fa = fb
-        if abs(d) > tol1:
-            bb += d
-        else:
-            bb += tol1 if xm > 0 else -tol1
-        fb = residual2(bb, m, x, alpha, cumulants, W1, W2)
-        if not isfinite(fb):
-            return bb, False
-    return bb, False
-
-
-#: how far (in ln(T_1/T_2)) the root with cumulants may lie from the Maxwellian one: the physical
-#: solution is the continuation of the Maxwellian root; sign changes farther away belong to
-#: spurious branches of the linearised cumulant equations (|c_i| >> 1 there)
-MAX_CUMULANT_SHIFT = 2.0
-#: the largest change of any ln(T_k/T_s) in one Newton iteration of the many-species solver
-MAX_NEWTON_STEP = 2.0
-#: a full Newton step below this (relative to max(1, |ln T|)) is rounding noise: converged.  The
-#: forward-difference Jacobian is good to ~1e-7, so from a step of 1e-9 one more step lands within
-#: ~1e-16 of the root; a point with no root has O(1) steps.
-NEWTON_STEP_TOL = 1e-9
-#: where the line search cannot decrease |F| (noise floor), a Newton step below this still means a
-#: root (noise in F of 1e-9 of the rates with a condition number up to 1e3 gives steps ~1e-6); the
-#: steps at minima of |F| that are not roots are O(1), far above either side of this threshold
-NEWTON_STALL_TOL = 1e-5
-
-
-@jit
-def _bracketed_root2(r0, step, reach, m, x, alpha, cumulants, W1, W2):
-    """Root of zeta_1 - zeta_2 in r = ln(T_1/T_2): bracket outward from r0 (up to |r - r0| <= reach), then Brent.
-
-    The robust path.  NO_ROOT when no sign change is found within reach, or
-    Brent converges onto a pole (|residual| not small) instead of a root.
-    """
-    f0 = residual2(r0, m, x, alpha, cumulants, W1, W2)
-    if not isfinite(f0):
-        return r0, NO_ROOT
-    if f0 == 0.0:
-        return r0, OK
-    lo = r0
-    flo = f0
-    h = step
-    for _ in range(60):
-        # zeta_1 - zeta_2 grows with T_1/T_2: step towards the sign change
-        hi = lo - h if flo > 0 else lo + h
-        if abs(hi - r0) > reach:
-            hi = r0 - reach if flo > 0 else r0 + reach
-        fhi = residual2(hi, m, x, alpha, cumulants, W1, W2)
-        if not isfinite(fhi):
-            return hi, NO_ROOT
-        if fhi * flo <= 0.0:
-            if hi < lo:
-                a, fa, bb, fb = hi, fhi, lo, flo
-            else:
-                a, fa, bb, fb = lo, flo, hi, fhi
-            root, conv = _brent(a, fa, bb, fb, m, x, alpha, cumulants, W1, W2, 1e-300, 300)
-            fr = residual2(root, m, x, alpha, cumulants, W1, W2)
-            if not conv or not isfinite(fr) or abs(fr) > 1e-8:
-                return root, NO_ROOT  # converged onto a pole of the cumulant solution, not a root
-            return root, OK
-        if abs(hi - r0) >= reach:
-            return hi, NO_ROOT
-        lo = hi
-        flo = fhi
-        h = h * 2.0
-    return lo, NO_ROOT
-
-
-@jit
-def _secant2(r0, f0, r1, tol, tol_abs, m, x, alpha, cumulants, W1, W2):
-    """Secant iteration from (r0, f0) and r1; returns (root, ok, last slope).
-
-    Fast path only: gives up (ok = False) on a non-finite residual, a secant
-    slope that is not positive (the physical root is a crossing from below), a
-    step longer than 1 in ln(T_1/T_2) or 20 iterations; the caller then falls
-    back to bracketing.  Converged when the next step is below
-    ``tol * |r| + tol_abs`` (relative: near the elastic limit the root is tiny
-    and every output depends on it through T_i - T_j), or when consecutive
-    residuals are equal at a point where the step is already below 1e-10 |r|
-    (the residual's rounding floor).  The returned point is the last one
-    evaluated.
-    """
-    slope = 0.0
-    for _ in range(20):
-        f1 = residual2(r1, m, x, alpha, cumulants, W1, W2)
-        if not isfinite(f1):
-            return r1, False, slope
-        if f1 == 0.0:
-            return r1, True, slope
-        if f1 == f0:
-            return r1, abs(r1 - r0) <= 1e-10 * abs(r1), slope
-        slope = (f1 - f0) / (r1 - r0)
-        step = -f1 / slope
-        if abs(step) > 1.0 or slope <= 0.0:
-            return r1, False, slope
-        if abs(step) <= tol * abs(r1) + tol_abs:
-            return r1, True, slope
-        r0 = r1
-        f0 = f1
-        r1 = r1 + step
-    return r1, False, slope
-
-
-@jit
-def root2(m, x, alpha, cumulants, W1, W2):
-    """ln(T_1/T_2) of the homogeneous state of a binary mixture, and a status.
-
-    zeta_1 - zeta_2 increases with r.  The Maxwellian problem (c = 0) first - to
-    1e-13 relative when it is the answer, roughly (1e-2) when it only starts the
-    problem with cumulants - then secant steps on the latter.  Where the secant fails,
-    or lands farther than 0.5 from the Maxwellian root, the robust path takes
-    over: the Maxwellian root to full accuracy, then outward bracketing and
-    Brent with a pole check.
-    """
-    f0 = residual2(0.0, m, x, alpha, False, W1, W2)
-    if not isfinite(f0):
-        return 0.0, NO_ROOT
-    # a start for the problem with cumulants needs ~1e-2 absolute; the answer 1e-13 relative
-    tol, tol_abs = (0.0, 1e-2) if cumulants else (1e-13, 1e-300)
-    rm, ok, slope = _secant2(0.0, f0, -0.1 if f0 > 0 else 0.1, tol, tol_abs, m, x, alpha, False, W1, W2)
-    if ok and not cumulants:
-        return rm, OK
-    if ok:
-        fc = residual2(rm, m, x, alpha, True, W1, W2)
-        if isfinite(fc):
-            rc, okc, _ = _secant2(rm, fc, rm - fc / slope, 1e-13, 1e-300, m, x, alpha, True, W1, W2)
-            if okc and abs(rc - rm) < 0.5:
-                return rc, OK
-    # robust path (60: T_1/T_2 beyond e^60 is not a number anyone needs)
-    rm, st = _bracketed_root2(0.0, 0.25, 60.0, m, x, alpha, False, W1, W2)
-    if st != OK or not cumulants:
-        return rm, st
-    return _bracketed_root2(rm, 0.05, MAX_CUMULANT_SHIFT, m, x, alpha, True, W1, W2)
-
-
-@jit
-def solve2(m, x, alpha, cumulants, W1, W2):
-    """The binary homogeneous state into W1/W2 (root2 ends on an evaluation at its root); returns the status."""
-    r, st = root2(m, x, alpha, cumulants, W1, W2)
-    if st == OK and W1[LOGT_, 0] != r:  # defensive: every path of root2 ends at r; re-evaluate if not
-        state2(r, m, x, alpha, cumulants, W1, W2, True)
-    return st
-
-
-# ---------------------------------------------------------------- many species
-@jit
-def residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F):
-    """Residuals F_k = (zeta_k - zeta_s)/scale, k < s; returns (norm, sum_k |zeta_k|/scale); norm inf if singular."""
-    ok = homogeneous_eval(logt, m, x, alpha, s, cumulants, W1, W2)
-    zeta = W1[ZETA_]
-    scale = W1[SCALE_, 0]
-    norm = 0.0
-    size = 0.0
-    for k in range(s):
-        size += abs(zeta[k]) / scale
-    for k in range(s - 1):
-        F[k] = (zeta[k] - zeta[s - 1]) / scale
-        norm += F[k] * F[k]
-    if not ok:
-        return np.inf, size
-    return sqrt(norm), size
-
-
-@jit
-def root_n(m, x, alpha, s, cumulants, W1, W2):
-    """Damped Newton in ln(T_k/T_s), k < s, with a forward-difference Jacobian; returns a status.
-
-    The log-temperatures are left in W1[LOGT_] (start: whatever is there).  Steps are
-    bounded by MAX_NEWTON_STEP (trust region) and damped by a backtracking line search
-    on |F|.  Stop criteria - chosen so that the decision does not depend on rounding
-    noise, which differs between the plain-Python and the compiled engine (libm ``exp``,
-    ``pow``): the residual |F| of a converged root sits at a rounding floor that can be
-    1e-9 of the cooling rates (they cancel terms much larger than themselves), so it is
-    used only for the clear-cut case (|F| <= 1e-14 of the rates); otherwise the *Newton
-    step* decides:
-
-    * a full Newton step below NEWTON_STEP_TOL (relative to max(1, |ln T|)) is at the
-      noise level: it is taken and the iteration has converged (quadratic convergence
-      puts the point at the rounding floor);
-    * a line search that finds no decrease means the residual is noise-dominated: a
-      root if the Newton step is below NEWTON_STALL_TOL, otherwise no root (a minimum
-      of |F| that is not a zero has O(1) Newton steps).
-    """
-    logt = W1[LOGT_]
-    F = W1[F_]
-    Fp = W1[FP_]
-    trial = W1[TRIAL_]
-    dl = W1[DL_]
-    J = W2[J_]
-    logt[s - 1] = 0.0
-    fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
-    if not isfinite(fn):
-        return NO_ROOT
-    k = s - 1
-    for _ in range(100):
-        if fn <= 1e-14 * size:
-            return OK
-        for q in range(k):
-            h = 1e-7 * max(1.0, abs(logt[q]))
-            for p in range(s):
-                trial[p] = logt[p]
-            trial[q] += h
-            residual_n(trial, m, x, alpha, s, cumulants, W1, W2, Fp)
-            for p in range(k):
-                J[p, q] = (Fp[p] - F[p]) / h
-        for p in range(k):
-            Fp[p] = -F[p]
-        if not solve_linear(J, Fp, dl, k):
-            return NO_ROOT
-        big_step = 0.0
-        big = 1.0
-        for p in range(k):
-            big_step = max(big_step, abs(dl[p]))
-            big = max(big, abs(logt[p]))
-        if big_step <= NEWTON_STEP_TOL * big:  # at the noise level: take it, converged
-            for p in range(k):
-                logt[p] += dl[p]
-            fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
-            return OK if isfinite(fn) else NO_ROOT
-        # trust region: at most MAX_NEWTON_STEP in any ln(T_k/T_s) per iteration (a far-off Newton
-        # step overflows exp and leaves the basin of the physical root)
-        shrink = 1.0
-        if big_step > MAX_NEWTON_STEP:
-            shrink = MAX_NEWTON_STEP / big_step
-        lam = 1.0
-        accepted = False
-        for _ls in range(30):
-            for p in range(k):
-                trial[p] = logt[p] + lam * shrink * dl[p]
-            trial[s - 1] = 0.0
-            ft, _ = residual_n(trial, m, x, alpha, s, cumulants, W1, W2, Fp)
-            if isfinite(ft) and ft < (1.0 - 1e-4 * lam) * fn:
-                accepted = True
-                break
-            lam *= 0.5
-        if not accepted:
-            # the residual is noise-dominated: a root only if Newton says it is next to one
-            fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
-            return OK if big_step <= NEWTON_STALL_TOL * big else NO_ROOT
-        for p in range(s):
-            logt[p] = trial[p]
-        fn, size = residual_n(logt, m, x, alpha, s, cumulants, W1, W2, F)
-    return NO_CONVERGENCE
+#: Numba options beyond the library's defaults (granvisc._engine), by function
+NUMBA_OPTIONS = {"solve_many": {"parallel": True}}
 
 
 # ------------------------------------------------------------------ one point
-@jit
-def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, level, out_gamma, out_c, out_etai,
-                W2, W1, given):
+def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, level, out_scalar, out_gamma, out_c,
+                out_etai, W1, W2, given):
     """Solve one parameter point.
 
     Parameters
@@ -603,15 +57,20 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
     phi : total solid fraction; ref_a, ref_b : reference pair of the reduced units (61);
     cumulants : bool; kappa : xi/zeta (1 driven, 0 free); level : 0 homogeneous state only,
     1 + kinetic viscosity, 2 + collisional viscosity and pressure.
-    out_gamma, out_c, out_etai : (s,) outputs; W2 : (NW2, s, s) and W1 : (NW1, s) work arrays.
+    out_scalar : (NSCALARS,) output row: eta*, eta_k*, eta_c*, zeta*, p* at the columns of
+    granvisc.fields (NaN where not computed); out_gamma, out_c, out_etai : (s,) outputs;
+    W1 : (NW1, s) and W2 : (NW2, s, s) work arrays.
     given : bool; if true, out_gamma holds a homogeneous state computed before (the root
     search is skipped; the state is re-evaluated there once).
 
     Returns
     -------
-    (eta*, eta_k*, eta_c*, zeta*, p*, status)
+    status : int
+        The granvisc.status bits of the point.
     """
     nan = np.nan
+    for col in range(NSCALARS):
+        out_scalar[col] = nan
     # ------------------------------------------------- one species: the closed forms (55)-(59)
     if s == 1:  # (the reference pair of one species is (0, 0))
         a = alpha[0, 0]
@@ -619,19 +78,23 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
         out_gamma[0] = 1.0
         out_c[0] = cc
         out_etai[0] = nan
-        zeta_star = mono_cooling_rate(a, chi[0, 0], cc)
-        status = LARGE_CUMULANT if abs(cc) > LARGE_C else OK
+        out_scalar[ZETA] = mono_cooling_rate(a, chi[0, 0], cc)
+        status = LARGE_CUMULANT if abs(cc) > LARGE_CUMULANT_THRESHOLD else OK
         if level == 0:
-            return nan, nan, nan, zeta_star, nan, status
-        eta, eta_k, eta_c, p_star = mono_viscosity(a, phi, chi[0, 0], kappa, cc)
-        out_etai[0] = eta_k
-        if not (eta_k > 0.0):
+            return status
+        eta, eta_kinetic, eta_collisional, pressure = mono_viscosity(a, phi, chi[0, 0], kappa, cc)
+        out_etai[0] = eta_kinetic
+        if not (eta_kinetic > 0.0):
             status |= NEGATIVE_ETA_K
         elif not (eta > 0.0):
             status |= NEGATIVE_ETA
+        out_scalar[ETA_KINETIC] = eta_kinetic
         if level == 1:
-            return nan, eta_k, nan, zeta_star, nan, status
-        return eta, eta_k, eta_c, zeta_star, p_star, status
+            return status
+        out_scalar[ETA] = eta
+        out_scalar[ETA_COLLISIONAL] = eta_collisional
+        out_scalar[PRESSURE] = pressure
+        return status
 
     nu = W2[NU_]
     mu = W2[MU_]
@@ -659,7 +122,7 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
                     out_gamma[i] = nan
                     out_c[i] = nan
                     out_etai[i] = nan
-                return nan, nan, nan, nan, nan, NO_ROOT
+                return NO_ROOT
         for k in range(s):
             logt[k] = np.log(out_gamma[k] / out_gamma[s - 1])
         if s == 2:
@@ -697,13 +160,13 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
         for i in range(s):
             out_gamma[i] = nan
             out_c[i] = nan
-        return nan, nan, nan, nan, nan, status
+        return status
     for i in range(s):
-        if abs(c[i]) > LARGE_C:
+        if abs(c[i]) > LARGE_CUMULANT_THRESHOLD:
             status |= LARGE_CUMULANT
-    zeta_star = zeta_mix / nu_ref
+    out_scalar[ZETA] = zeta_mix / nu_ref
     if level == 0:
-        return nan, nan, nan, zeta_star, nan, status
+        return status
 
     # ------------------------------------- kinetic part (46), collisional (50), pressure (36)
     tau = W2[TAU_]
@@ -715,8 +178,8 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
             tau[i, j] = 0.0
     eta_c = 0.0
     p_c = 0.0
-    # coefficients of eta^k_i in eta^c (kept per species in the DL_ row) and the rest
-    kcoef = W1[DL_]
+    # coefficients of eta^k_i in eta^c, per species, and the rest
+    kcoef = W1[KCOEF_]
     for i in range(s):
         kcoef[i] = 0.0
     bulk = 0.0
@@ -732,35 +195,34 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
             pre = chi[i, j] * sig[i, j] ** 3 * (1.0 + a)
             if kinetic_only:
                 if i == j:
-                    t0, tc, lam = kinetic_self(b[i], a, rb[i])
-                    tau[i, i] += w * (t0 + tc * c[i])
+                    tau_0, tau_c, lam = kinetic_self(b[i], a, rb[i])
+                    tau[i, i] += w * (tau_0 + tau_c * c[i])
                 else:
-                    t10, t1j, t20, t2i, lam = kinetic_pair(b[i], b[j], mu_ji, a, mu[i, j], W2[D_, i, j], rb[i], rb[j],
-                                                           rbij[i, j])
-                    tau[i, i] += w * (t10 + t1j * c[j])
-                    tau[i, j] += w * (t20 + t2i * c[i])
+                    tau1_0, tau1_cj, tau2_0, tau2_ci, lam = kinetic_pair(b[i], b[j], mu_ji, a, mu[i, j], W2[D_, i, j],
+                                                                         rb[i], rb[j], rbij[i, j])
+                    tau[i, i] += w * (tau1_0 + tau1_cj * c[j])
+                    tau[i, j] += w * (tau2_0 + tau2_ci * c[i])
             elif i == j:
-                t0, tc, lam, k, k0, kc, pp = viscosity_self(b[i], a, rb[i])
-                tau[i, i] += w * (t0 + tc * c[i])
+                tau_0, tau_c, lam, k, bulk0, bulk_c, pressure = viscosity_self(b[i], a, rb[i])
+                tau[i, i] += w * (tau_0 + tau_c * c[i])
                 kcoef[i] += pre * x[i] * k
-                bulk += pre * m[i] * mu_ji * sig[i, j] * x[i] * x[j] * (k0 + kc * c[i])
-                p_c += n * pre * m[i] * mu_ji * x[i] * x[j] * pp
+                bulk += pre * m[i] * mu_ji * sig[i, j] * x[i] * x[j] * (bulk0 + bulk_c * c[i])
+                p_c += n * pre * m[i] * mu_ji * x[i] * x[j] * pressure
             else:
-                t10, t1j, t20, t2i, lam, ki, kj, k0, kci, kcj, pp = viscosity_pair(b[i], b[j], mu_ji, a, mu[i, j],
-                                                                                   W2[D_, i, j], rb[i], rb[j],
-                                                                                   rbij[i, j])
-                tau[i, i] += w * (t10 + t1j * c[j])
-                tau[i, j] += w * (t20 + t2i * c[i])
-                kcoef[i] += pre * x[j] * ki
-                kcoef[j] += pre * x[i] * kj
-                bulk += pre * m[i] * mu_ji * sig[i, j] * x[i] * x[j] * (k0 + kci * c[i] + kcj * c[j])
-                p_c += n * pre * m[i] * mu_ji * x[i] * x[j] * pp
+                (tau1_0, tau1_cj, tau2_0, tau2_ci, lam, k_i, k_j, bulk0, bulk_i, bulk_j,
+                 pressure) = viscosity_pair(b[i], b[j], mu_ji, a, mu[i, j], W2[D_, i, j], rb[i], rb[j], rbij[i, j])
+                tau[i, i] += w * (tau1_0 + tau1_cj * c[j])
+                tau[i, j] += w * (tau2_0 + tau2_ci * c[i])
+                kcoef[i] += pre * x[j] * k_i
+                kcoef[j] += pre * x[i] * k_j
+                bulk += pre * m[i] * mu_ji * sig[i, j] * x[i] * x[j] * (bulk0 + bulk_i * c[i] + bulk_j * c[j])
+                p_c += n * pre * m[i] * mu_ji * x[i] * x[j] * pressure
             if n > 0.0:  # T_i Lambda_ij = n_j sigma_ij^3 chi_ij lambda_pair; zero at phi = 0
                 rhs[i] -= n * x[j] * sig[i, j] ** 3 * chi[i, j] * lam / gamma[i]
     for i in range(s):
         tau[i, i] -= 0.5 * (1.0 + kappa) * zeta_mix
     if not solve_linear(tau, rhs, X, s):
-        return nan, nan, nan, zeta_star, nan, status | SINGULAR
+        return status | SINGULAR
     eta_k = 0.0
     for i in range(s):
         # eta_i = x_i T_i^2 X_i (X per n), reduced by nu/(n T)
@@ -770,18 +232,21 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
     eta_c += n * n * bulk * nu_ref
     if not (eta_k > 0.0):
         status |= NEGATIVE_ETA_K
+    out_scalar[ETA_KINETIC] = eta_k
     if level == 1:
-        return nan, eta_k, nan, zeta_star, nan, status
+        return status
     p_star = 1.0 + p_c  # sum_i x_i gamma_i = 1
     eta = eta_k + eta_c
     if not (isfinite(eta) and isfinite(p_star)):
         status |= NOT_FINITE
     elif not (eta > 0.0):
         status |= NEGATIVE_ETA
-    return eta, eta_k, eta_c, zeta_star, p_star, status
+    out_scalar[ETA] = eta
+    out_scalar[ETA_COLLISIONAL] = eta_c
+    out_scalar[PRESSURE] = p_star
+    return status
 
 
-@jit(parallel=True)
 def solve_many(m, x, d, chi, alpha, phi, ref_a, ref_b, cumulants, kappa, level, out_scalar, out_gamma, out_c,
                out_etai, out_status, nchunks, given):
     """Loop :func:`solve_point` over N points (parallel over chunks); outputs preallocated."""
@@ -789,16 +254,11 @@ def solve_many(m, x, d, chi, alpha, phi, ref_a, ref_b, cumulants, kappa, level, 
     s = m.shape[1]
     per = (N + nchunks - 1) // nchunks
     for ch in prange(nchunks):
-        W2 = np.empty((NW2, s, s))
         W1 = np.empty((NW1, s))
+        W2 = np.empty((NW2, s, s))
         lo = ch * per
         hi = min(N, lo + per)
         for p in range(lo, hi):
-            e, ek, ec, z, pr, st = solve_point(m[p], x[p], d[p], chi[p], alpha[p], phi[p], ref_a, ref_b, s, cumulants,
-                                               kappa[p], level, out_gamma[p], out_c[p], out_etai[p], W2, W1, given)
-            out_scalar[p, 0] = e
-            out_scalar[p, 1] = ek
-            out_scalar[p, 2] = ec
-            out_scalar[p, 3] = z
-            out_scalar[p, 4] = pr
-            out_status[p] = st
+            out_status[p] = solve_point(m[p], x[p], d[p], chi[p], alpha[p], phi[p], ref_a, ref_b, s, cumulants,
+                                        kappa[p], level, out_scalar[p], out_gamma[p], out_c[p], out_etai[p], W1, W2,
+                                        given)

@@ -6,6 +6,8 @@ output is a finite number.  The fatal bits mark points where it has none; the
 outputs there are NaN (or an error is raised, see ``on_failure``).  The soft bits
 (:data:`LARGE_CUMULANT`, :data:`SONINE_UNCONVERGED`) keep the numbers and say that
 they are doubtful.
+
+The one definition of the bits: the kernel (:mod:`granvisc._kernel`) imports them from here.
 """
 
 from __future__ import annotations
@@ -17,13 +19,16 @@ NO_ROOT = 1  #: no temperature ratios make the partial cooling rates equal
 SINGULAR = 2  #: the cumulant system or the kinetic system (46) is singular
 NEGATIVE_ETA_K = 4  #: the kinetic viscosity is not positive (no physical first-Sonine solution)
 NOT_FINITE = 8  #: an output overflowed
-LARGE_CUMULANT = 16  #: some :math:`|c_i| > 0.5`, where the first-Sonine truncation is doubtful (soft flag)
+LARGE_CUMULANT = 16  #: some :math:`|c_i|` > :data:`LARGE_CUMULANT_THRESHOLD`: the first-Sonine truncation is doubtful (soft flag)
 NO_CONVERGENCE = 32  #: the multi-species Newton iteration did not converge
 NEGATIVE_ETA = 64  #: the total shear viscosity is not positive (eta_c < -eta_k; only with :math:`|c_i| \gg 1`)
 #: ``sonine="auto"``: no order up to N_max changes eta by less than rtol; the N_max value is returned (soft flag:
 #: the Sonine series is at best asymptotic there, typically at strong dissipation)
 #: (512: bits 128 and 256 are kept unassigned, as earlier versions' readers of stored tables treat them as unknown)
 SONINE_UNCONVERGED = 512
+
+#: :math:`|c_i|` above this sets :data:`LARGE_CUMULANT`
+LARGE_CUMULANT_THRESHOLD = 0.5
 
 KNOWN = (NO_ROOT | SINGULAR | NEGATIVE_ETA_K | NOT_FINITE | LARGE_CUMULANT | NO_CONVERGENCE | NEGATIVE_ETA
          | SONINE_UNCONVERGED)

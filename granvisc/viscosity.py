@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _engine
+from . import fields as _f
 from . import status as _st
 from .mixture import Mixture
 from .validate import strict_bool
@@ -213,7 +214,7 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
     N, s = mix.size, mix.s
     m, x, d, chi, alpha, phi = _flatten(mix)
     kappa = np.full(N, kappa_val)
-    scal = np.full((N, 5), np.nan)
+    scal = np.full((N, _f.NSCALARS), np.nan)
     gam = np.full((N, s), np.nan)
     given = state is not None
     if given:
@@ -237,13 +238,12 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
             K.solve_many(m, x, d, chi, alpha, phi, mix.reference[0], mix.reference[1], bool(cumulants), kappa,
                          level, scal, gam, cc, etai, stat, nchunks, given)
         else:
-            W2 = np.empty((K.NW2, s, s))
             W1 = np.empty((K.NW1, s))
+            W2 = np.empty((K.NW2, s, s))
             for p in range(N):
-                res = K.solve_point(m[p], x[p], d[p], chi[p], alpha[p], phi[p], mix.reference[0], mix.reference[1], s,
-                                    bool(cumulants), kappa_val, level, gam[p], cc[p], etai[p], W2, W1, given)
-                scal[p] = res[:5]
-                stat[p] = res[5]
+                stat[p] = K.solve_point(m[p], x[p], d[p], chi[p], alpha[p], phi[p], mix.reference[0], mix.reference[1],
+                                        s, bool(cumulants), kappa_val, level, scal[p], gam[p], cc[p], etai[p], W1, W2,
+                                        given)
     bad = _st.fatal(stat)
     if np.any(bad) and on_failure == "raise":
         p = int(np.flatnonzero(bad)[0])
@@ -254,10 +254,18 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
         )
     # where eta_k or eta is not positive, no viscosity output is physical
     neg = (stat & (_st.NEGATIVE_ETA_K | _st.NEGATIVE_ETA)) != 0
-    scal[neg, 0:3] = np.nan
+    scal[neg, _f.ETA] = np.nan
+    scal[neg, _f.ETA_KINETIC] = np.nan
+    scal[neg, _f.ETA_COLLISIONAL] = np.nan
     etai[neg] = np.nan
     shape = mix.shape
-    return scal.reshape(shape + (5,)), gam.reshape(shape + (s,)), cc.reshape(shape + (s,)), etai.reshape(shape + (s,)), stat.reshape(shape)
+    return scal.reshape(shape + (_f.NSCALARS,)), gam.reshape(shape + (s,)), cc.reshape(shape + (s,)), etai.reshape(shape + (s,)), stat.reshape(shape)
+
+
+def _scalars(scal, computed=_f.COLUMNS) -> dict:
+    """The kernel's output rows as Result fields by name (granvisc.fields); names not ``computed`` are NaN."""
+    return {name: scal[..., _f.index(name)] if name in computed else np.full(scal.shape[:-1], np.nan)
+            for name in _f.COLUMNS}
 
 
 def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool | int = True, *, sonine=1,
@@ -332,8 +340,7 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
                                               on_failure=on_failure, state=state)
     scal, gam, cc, etai, stat = _run(mixture, thermostat, cumulants, _LEVEL["full"], engine, on_failure, state)
     return Result(
-        eta=scal[..., 0], eta_kinetic=scal[..., 1], eta_kinetic_species=etai, eta_collisional=scal[..., 2],
-        gamma=gam, c=cc, zeta=scal[..., 3], pressure=scal[..., 4], status=stat, thermostat=thermostat,
+        **_scalars(scal), eta_kinetic_species=etai, gamma=gam, c=cc, status=stat, thermostat=thermostat,
         cumulants=bool(cumulants), mixture=mixture, sonine=np.ones(stat.shape, dtype=np.int64),
     )
 
@@ -354,11 +361,9 @@ def kinetic_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: b
         return _sonine.shear_viscosity_sonine(mixture, sonine, thermostat, cumulants, rtol=rtol, engine=engine,
                                               on_failure=on_failure, state=state, level=1)
     scal, gam, cc, etai, stat = _run(mixture, thermostat, cumulants, _LEVEL["kinetic"], engine, on_failure, state)
-    nan = np.full(stat.shape, np.nan)
     return Result(
-        eta=nan, eta_kinetic=scal[..., 1], eta_kinetic_species=etai, eta_collisional=nan, gamma=gam, c=cc,
-        zeta=scal[..., 3], pressure=nan, status=stat, thermostat=thermostat, cumulants=bool(cumulants), mixture=mixture,
-        sonine=np.ones(stat.shape, dtype=np.int64),
+        **_scalars(scal, ("eta_kinetic", "zeta")), eta_kinetic_species=etai, gamma=gam, c=cc, status=stat,
+        thermostat=thermostat, cumulants=bool(cumulants), mixture=mixture, sonine=np.ones(stat.shape, dtype=np.int64),
     )
 
 
@@ -380,9 +385,7 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = True, *, engine:
             return _sonine.homogeneous_result(mixture, K, engine=engine, on_failure=on_failure)
         cumulants = True
     scal, gam, cc, etai, stat = _run(mixture, "driven", cumulants, _LEVEL["homogeneous"], engine, on_failure)
-    nan = np.full(stat.shape, np.nan)
     return Result(
-        eta=nan, eta_kinetic=nan, eta_kinetic_species=np.full(gam.shape, np.nan), eta_collisional=nan, gamma=gam,
-        c=cc, zeta=scal[..., 3], pressure=nan, status=stat, thermostat="driven", cumulants=bool(cumulants),
-        mixture=mixture,
+        **_scalars(scal, ("zeta",)), eta_kinetic_species=np.full(gam.shape, np.nan), gamma=gam, c=cc, status=stat,
+        thermostat="driven", cumulants=bool(cumulants), mixture=mixture,
     )

@@ -10,6 +10,7 @@ the stamp differs.
 
 from __future__ import annotations
 
+import fnmatch
 import hashlib
 from pathlib import Path
 from typing import Iterable
@@ -26,7 +27,7 @@ def sources_digest(sources: Iterable) -> str:
     return h.hexdigest()
 
 
-def drop_stale_cache(sources: Iterable, cache_dirs: Iterable, marker) -> bool:
+def drop_stale_cache(sources: Iterable, cache_dirs: Iterable, marker, pattern: str = "*") -> bool:
     """Remove Numba's cache files in ``cache_dirs`` unless ``marker`` holds the digest of ``sources``.
 
     Parameters
@@ -38,6 +39,9 @@ def drop_stale_cache(sources: Iterable, cache_dirs: Iterable, marker) -> bool:
         (missing folders are skipped).
     marker : path
         The stamp file (written atomically after the removal).
+    pattern : str
+        Only cache files whose names match this glob pattern are removed (default: all), e.g.
+        ``"module.*"`` for the functions of one module when several share a folder.
 
     Returns
     -------
@@ -60,7 +64,7 @@ def drop_stale_cache(sources: Iterable, cache_dirs: Iterable, marker) -> bool:
             if not d.is_dir():
                 continue
             for f in d.iterdir():
-                if f.suffix in (".nbi", ".nbc"):
+                if f.suffix in (".nbi", ".nbc") and fnmatch.fnmatchcase(f.name, pattern):
                     f.unlink()
         atomic_write_text(marker, stamp + "\n")
     except OSError:

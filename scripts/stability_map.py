@@ -12,13 +12,13 @@ Run:  python scripts/stability_map.py [--points 241]   (about a minute on two co
 """
 
 import argparse
-import os
-import tempfile
+import io
 from pathlib import Path
 
 import numpy as np
 
 import granvisc as gv
+from runkit.files import atomic_write
 
 OUT = Path(__file__).resolve().parents[1] / "book" / "data" / "stability_map.npz"
 
@@ -49,15 +49,10 @@ def save(maps, path=OUT):
     flat["bits"] = np.array([gv.status.NO_ROOT, gv.status.SINGULAR, gv.status.NEGATIVE_ETA_K, gv.status.NOT_FINITE,
                              gv.status.LARGE_CUMULANT, gv.status.NO_CONVERGENCE, gv.status.NEGATIVE_ETA])
     flat["granvisc_version"] = np.array(gv.__version__)
+    buf = io.BytesIO()  # a file object: np.savez would append ".npz" to a name
+    np.savez_compressed(buf, **flat)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:  # a file object: np.savez would append ".npz" to a name
-            np.savez_compressed(f, **flat)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    atomic_write(path, buf.getvalue())
 
 
 def main():

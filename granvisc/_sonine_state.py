@@ -1,0 +1,321 @@
+"""The homogeneous state with Sonine coefficients a_2..a_K, and the helpers the Sonine-order solve shares.
+
+Part of :mod:`granvisc.sonine` (its public names are re-exported there: use those):
+the moment equations (35) times :math:`(b_iV^2)^k`, k = 1..K, for the temperature
+ratios and the :math:`a_{i,m}` (:func:`homogeneous_state_sonine`), with the generated
+collision moments of ``granvisc/_generated/sonine_enskog.py`` (derived in
+``derivations/sonine_enskog.py``).  NumPy, vectorized over parameter points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import status as _st
+from ._generated import sonine_enskog as _E
+from .mixture import Mixture
+from .viscosity import Result, _check_state_mixture, homogeneous_state
+
+#: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
+KMAX = _E.KMAX
+#: largest K of the products-kept variant (homogeneous_state_sonine(..., linear=False))
+QMAX = _E.QMAX
+
+
+def _flat(mix):
+    N, s = mix.size, mix.s
+
+    def f(a, shape):
+        return np.array(np.reshape(a, shape), dtype=float)
+
+    return (f(mix.masses, (N, s)), f(mix.fractions, (N, s)), f(mix.diameters, (N, s)), f(mix.chi, (N, s, s)),
+            f(mix.alpha_ij, (N, s, s)), f(mix.phi, (N,)))
+
+
+def _nu_ref(m, d, ref):
+    a, b = ref
+    sig = 0.5 * (d[:, a] + d[:, b])
+    v0 = np.sqrt(2.0 * (1.0 / m[:, a] + 1.0 / m[:, b]))
+    return np.sqrt(np.pi) * sig * sig * v0
+
+
+def _density(x, d, phi):
+    """Number density n at phi = (pi/6) n sum_i x_i sigma_i^3 (diameters in their own units)."""
+    return phi / (np.pi / 6.0 * np.sum(x * d**3, axis=1))
+
+
+def _order_of(cumulants):
+    """``cumulants`` as the largest Sonine coefficient K kept in f^(0).
+
+    False/0 -> 0 (Maxwellian), True/1 -> 2 (a_2 only, the library's state; 0/1 as
+    :func:`granvisc.validate.strict_bool` reads them), an integer K in [2, KMAX] -> a_2..a_K.
+    """
+    if isinstance(cumulants, (bool, np.bool_)):
+        return 2 if cumulants else 0
+    if isinstance(cumulants, (int, np.integer)):
+        k = int(cumulants)
+        if k in (0, 1):
+            return 2 * k
+        if 2 <= k <= KMAX:
+            return k
+    raise ValueError(f"cumulants must be False, True (a_2 only) or an integer K in [2, {KMAX}] (a_2..a_K); "
+                     f"got {cumulants!r}")
+
+
+# ------------------------------------------------------------------ stage 4: homogeneous state with a_2..a_K
+@dataclass
+class SonineState:
+    """Homogeneous state (35) with Sonine coefficients a_{i,2}..a_{i,K} (:func:`homogeneous_state_sonine`).
+
+    Attributes
+    ----------
+    gamma : (..., s) temperature ratios T_i/T; a : (..., s, K - 1) a_{i,2}..a_{i,K} (empty for K = 0);
+    c : (..., s) c_i = 2 a_{i,2} of (43); zeta : (...) zeta* = zeta^(0)/nu; status : (...) int;
+    K : the order; mixture : the mixture; linear : the convention (see ``_kstate_eval``).
+    """
+
+    gamma: np.ndarray
+    a: np.ndarray
+    c: np.ndarray
+    zeta: np.ndarray
+    status: np.ndarray
+    K: int
+    mixture: Mixture | None = field(default=None, repr=False)
+    #: ``False``: the products-kept variant (``homogeneous_state_sonine(..., linear=False)``)
+    linear: bool = True
+
+
+def _moments(b_i, b_j, mu_ji, alpha, K):
+    """(K, 2K - 1, P) collision moments of moments_sonine, cut to a_2..a_K (KMAX layout -> K layout)."""
+    t = np.array(np.broadcast_arrays(*_E.moments_sonine(b_i, b_j, mu_ji, alpha)), dtype=float)
+    W = t.reshape((KMAX, 2 * KMAX - 1) + t.shape[1:])[:K]
+    cols = [0] + list(range(1, K)) + list(range(KMAX, KMAX + K - 1))
+    return W[:, cols]
+
+
+def _safe_solve(A, r):
+    """Stacked solves A x = r; NaN where a matrix is not finite or singular (instead of LinAlgError)."""
+    x = np.full(r.shape, np.nan)
+    fine = np.all(np.isfinite(A), axis=(-2, -1)) & np.all(np.isfinite(r), axis=-1)
+    if np.any(fine):
+        try:
+            x[fine] = np.linalg.solve(A[fine], r[fine][..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            for p in np.flatnonzero(fine):
+                try:
+                    x[p] = np.linalg.solve(A[p], r[p])
+                except np.linalg.LinAlgError:
+                    pass
+    return x
+
+
+def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
+    """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
+
+    The moment equations (35) times (b_iV^2)^k, k = 1..K (derivations/sonine_enskog.py):
+    :math:`-k\\zeta_i\\langle x^k\\rangle_i = \\sum_j n_j\\sigma_{ij}^2\\chi_{ij}W^{ij}_k(a)`, with
+    :math:`\\zeta_i = -\\frac23\\sum_jn_j\\sigma_{ij}^2\\chi_{ij}W^{ij}_1(a)` (k = 1, :math:`\\langle x\\rangle = 3/2`).
+    Linearized as today's K = 2 convention: the product
+    :math:`\\zeta_i\\langle x^k\\rangle_i = [\\zeta_i^{(0)} + \\delta\\zeta_i(a)][M_{k0} + \\sum_mM_{km}a_{i,m}]`
+    keeps :math:`\\zeta_i^{(0)}M_{km}a_{i,m} + M_{k0}\\delta\\zeta_i` and drops :math:`\\delta\\zeta_i\\,a`; the
+    collision moments are linear in a.  Linear in a at fixed gamma.
+
+    ``linear=False`` (K <= QMAX): "products kept": the moment equations of the truncated
+    distribution exactly, i.e. with the bilinear collision moments :math:`a_{i,m}a_{j,l}Q^{ij}_{kml}`
+    (``moments_quadratic``) in :math:`W_k` and in :math:`\\zeta_i`, and the full product
+    :math:`\\zeta_i(a)\\langle x^k\\rangle_i(a)`: quadratic in a, solved by Newton from the linear solution
+    (central differences, exact for a quadratic residual up to rounding).
+    """
+    P, s = m.shape
+    e = np.exp(logt)
+    gamma = e / np.sum(x * e, axis=1, keepdims=True)
+    b = m / (2.0 * gamma)
+    Mm = np.array(_E.maxwell_moments(), dtype=float).reshape(KMAX + 1, KMAX + 1)
+    nk = K - 1  # unknowns per species
+    Z0 = np.zeros((P, s))
+    Zl = np.zeros((P, s, s, nk))  # d zeta_i / d a_{l,m}
+    L0 = np.zeros((P, s, K))  # sum_j w W_k (value), k = 1..K
+    Ll = np.zeros((P, s, K, s, nk))
+    for i in range(s):
+        for j in range(s):
+            mu_ji = m[:, j] / (m[:, i] + m[:, j])
+            W = _moments(b[:, i], b[:, j], mu_ji, alpha[:, i, j], K)  # (K, 2K-1, P)
+            wij = w[:, i, j]
+            L0[:, i, :] += (wij * W[:, 0]).T
+            Ll[:, i, :, i, :] += np.moveaxis(wij * W[:, 1:K], -1, 0)
+            Ll[:, i, :, j, :] += np.moveaxis(wij * W[:, K:], -1, 0)
+    Z0 = -2.0 / 3.0 * L0[:, :, 0]
+    Zl = -2.0 / 3.0 * Ll[:, :, 0]
+    if K < 2:
+        return gamma, np.zeros((P, s, 0)), Z0
+    A = np.zeros((P, s, nk, s, nk))
+    r = np.zeros((P, s, nk))
+    for i in range(s):
+        for kk, k in enumerate(range(2, K + 1)):
+            A[:, i, kk] = Ll[:, i, k - 1] + k * Mm[k, 0] * Zl[:, i]
+            A[:, i, kk, i, :] += k * Z0[:, i, None] * Mm[k, 2:K + 1][None, :]
+            r[:, i, kk] = -(L0[:, i, k - 1] + k * Z0[:, i] * Mm[k, 0])
+    a = _safe_solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk)).reshape(P, s, nk)
+    zeta = Z0 + np.einsum("pilm,plm->pi", Zl, a)
+    if linear:
+        return gamma, a, zeta
+    if K > QMAX:
+        raise ValueError(f"the products-kept variant is derived for K <= {QMAX}; got K = {K}")
+    # bilinear moments per (i, j): Q[p, i, j, k, m, l] (k = 1..K, m, l = 2..K)
+    Q = np.zeros((P, s, s, K, nk, nk))
+    for i in range(s):
+        for j in range(s):
+            mu_ji = m[:, j] / (m[:, i] + m[:, j])
+            t = np.array(np.broadcast_arrays(*_E.moments_quadratic(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
+                         dtype=float).reshape((QMAX, QMAX - 1, QMAX - 1, P))[:K, :nk, :nk]
+            Q[:, i, j] = w[:, i, j, None, None, None] * np.moveaxis(t, -1, 0)
+    Mk = np.array([[Mm[k, mm] for mm in range(2, K + 1)] for k in range(K + 1)])
+
+    def residual(a):
+        # W_k(a) per species, k = 1..K: linear + bilinear
+        Wk = L0 + np.einsum("pikln,pln->pik", Ll, a) + np.einsum("pijkml,pim,pjl->pik", Q, a, a)
+        z = -2.0 / 3.0 * Wk[:, :, 0]
+        R = np.stack([Wk[:, :, k - 1] + k * z * (Mm[k, 0] + np.einsum("m,pim->pi", Mk[k], a))
+                      for k in range(2, K + 1)], axis=-1)
+        return R.reshape(P, s * nk), z
+
+    h = 1e-4
+    for _ in range(30):
+        R, _ = residual(a)
+        J = np.empty((P, s * nk, s * nk))
+        for c in range(s * nk):
+            d = np.zeros(s * nk)
+            d[c] = h
+            J[:, :, c] = (residual(a + d.reshape(s, nk))[0] - residual(a - d.reshape(s, nk))[0]) / (2 * h)
+        step = _safe_solve(J, -R).reshape(P, s, nk)
+        a = a + step
+        if np.all(~np.isfinite(step) | (np.abs(step) <= 1e-15 + 1e-13 * np.abs(a))):
+            break
+    _, zeta = residual(a)
+    return gamma, a, zeta
+
+
+def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
+    """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <= 0.5).
+
+    Returns (logt, converged); converged: the last step below 1e-13 and the residual below 1e-9 of the
+    frequency scale sqrt(sum w / min m).  One species: nothing to solve.
+    """
+    P, s = m.shape
+    logt = np.array(logt, dtype=float, copy=True)
+    if s == 1:
+        return logt, np.ones(P, dtype=bool)
+    nu = np.sqrt(np.sum(w, axis=(1, 2)) / np.min(m, axis=1))
+    converged = np.zeros(P, dtype=bool)
+    h = 1e-7
+    for _ in range(maxiter):
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
+        F = z[:, :-1] - z[:, -1:]
+        J = np.empty((P, s - 1, s - 1))
+        for k in range(s - 1):
+            lt = logt.copy()
+            lt[:, k] += h
+            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear)
+            J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
+        step = _safe_solve(J, -F)
+        fine = np.all(np.isfinite(step), axis=1)
+        step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
+        logt[:, :-1] += np.where(converged[:, None], 0.0, step)
+        converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
+        if np.all(converged | ~ok):
+            break
+    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
+    return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu)
+
+
+def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
+                             maxiter: int = 50, linear: bool = True) -> SonineState:
+    """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K} (stage 4 of the Sonine-order issue).
+
+    K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants
+    False/True; ``a = c/2``); K in 3..KMAX solves the moment equations of ``_kstate_eval`` for
+    the temperature ratios (equal partial cooling rates, Newton in ln(T_i/T_s) from the K = 2 root,
+    finite-difference Jacobian) and the a_{i,m} (linear at fixed ratios).  One species: no root.
+
+    ``linear=False`` keeps the products (K = 2, 3; ``_kstate_eval``); K = 2 then differs from the
+    library's state (which is linear), so it is solved here as well.
+    """
+    if not isinstance(mixture, Mixture):
+        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
+    K = _order_of(K)
+    base = homogeneous_state(mixture, cumulants=K >= 2, engine=engine, on_failure=on_failure)
+    m, x, d, chi, alpha, phi = _flat(mixture)
+    P, s = m.shape
+    shape = mixture.shape
+    if K == 0 or (K == 2 and linear):
+        a = (np.asarray(base.c)[..., None] / 2.0) if K == 2 else np.zeros(shape + (s, 0))
+        return SonineState(gamma=base.gamma, a=a, c=np.asarray(base.c), zeta=base.zeta, status=base.status, K=K,
+                           mixture=mixture)
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    w = x[:, None, :] * sig**2 * chi
+    g0 = np.reshape(base.gamma, (P, s)).astype(float)
+    status = np.array(np.reshape(base.status, (P,)), copy=True)
+    ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
+    logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
+    logt = logt - logt[:, -1:]
+    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter, linear)
+    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
+    zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference)
+    good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))
+    status = np.where(ok & ~good, status | _st.NO_CONVERGENCE, status)
+    status = np.where(good & np.any(np.abs(2.0 * a[:, :, 0]) > _st.LARGE_CUMULANT_THRESHOLD, axis=1), status | _st.LARGE_CUMULANT, status)
+    bad = _st.fatal(status)
+    if np.any(bad) and on_failure == "raise":
+        raise _st.NoPhysicalSolution(f"{int(np.sum(bad))} point(s) without a homogeneous state at K = {K}; "
+                                     "pass on_failure='nan'")
+    gamma = np.where(bad[:, None], np.nan, gamma)
+    a = np.where(bad[:, None, None], np.nan, a)
+    zeta = np.where(bad, np.nan, zeta)
+    return SonineState(gamma=gamma.reshape(shape + (s,)), a=a.reshape(shape + (s, K - 1)),
+                       c=2.0 * a[:, :, 0].reshape(shape + (s,)), zeta=zeta.reshape(shape),
+                       status=status.reshape(shape), K=K, mixture=mixture, linear=bool(linear))
+
+
+def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
+    """A SonineState of order K: computed, or converted from / checked against the one given.
+
+    A state of another mixture (masses, fractions, diameters, alpha_ij, phi, chi) is a
+    ``ValueError``, as in :func:`granvisc.shear_viscosity`.
+    """
+    if state is None:
+        return homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
+    if isinstance(state, SonineState):
+        if state.K != K:
+            raise ValueError(f"state has K = {state.K}; this call has cumulants of order K = {K}")
+        _check_state_mixture(state, mixture)
+        return state
+    if isinstance(state, Result):
+        want = K if K > 2 else (K == 2)
+        got = state.cumulants
+        if isinstance(got, (bool, np.bool_)) != isinstance(want, bool) or got != want:
+            raise ValueError(f"state was computed with cumulants={state.cumulants!r}; this call has cumulants of "
+                             f"order K = {K} (pass homogeneous_state(mixture, cumulants={want!r}))")
+        _check_state_mixture(state, mixture)
+        s = mixture.s
+        if K >= 2:  # a Result carries c_i = 2 a_{i,2} only; a_{i,3..K} enter the viscosity only through gamma, zeta
+            a = np.full(mixture.shape + (s, K - 1), np.nan)
+            a[..., 0] = np.asarray(state.c) / 2.0
+        else:
+            a = np.zeros(mixture.shape + (s, 0))
+        return SonineState(gamma=state.gamma, a=a, c=np.asarray(state.c), zeta=state.zeta, status=state.status,
+                           K=K, mixture=state.mixture)
+    raise TypeError(f"state must be a granvisc Result or a SonineState; got {type(state).__name__}")
+
+
+def homogeneous_result(mixture: Mixture, K: int, *, engine: str = "auto", on_failure: str = "raise") -> Result:
+    """:func:`homogeneous_state_sonine` packaged as a :class:`granvisc.Result` (``cumulants=K``; viscosities NaN).
+
+    What :func:`granvisc.homogeneous_state` returns for an integer ``cumulants`` K >= 3.
+    """
+    st = homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
+    nan = np.full(np.shape(st.status), np.nan)
+    return Result(eta=nan, eta_kinetic=nan, eta_kinetic_species=np.full(np.shape(st.gamma), np.nan),
+                  eta_collisional=nan, gamma=st.gamma, c=st.c, zeta=st.zeta, pressure=nan, status=st.status,
+                  thermostat="driven", cumulants=int(K), mixture=mixture, sonine=None, truncation_error=None)
