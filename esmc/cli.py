@@ -162,7 +162,8 @@ def _sweep_parser(sub):
     s.add_argument("--shear", type=_floats, default=None,
                    help=f"initial a*(0), comma-separated for several (default {_g(RUN['shear'])})")
     s.add_argument("--measure", type=_names, default=None, metavar="NAMES", help="diagnostics (default all)")
-    s.add_argument("--seed", type=int, default=None, help=f"sweep seed (default {SWEEP_SEED}); point seeds derive from it")
+    s.add_argument("--seed", type=int, default=None,
+                   help=f"sweep seed (default {SWEEP_SEED}); point seeds derive from it")
     s.add_argument("--replicas-per-task", type=int, default=None,
                    help="replicas per task (default: all replicas of a point in one task)")
     s.add_argument("--max-steps", type=int, default=None,

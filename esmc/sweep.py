@@ -98,12 +98,15 @@ def load_spec(path) -> dict:
 
 
 def derive_seed(sweep_seed: int, key: str) -> int:
-    """The seed of the point ``key`` in a sweep seeded with ``sweep_seed``, in [0, 2**63) (:func:`runkit.keys.derive_seed`)."""
+    """The seed of the point ``key`` in a sweep seeded with ``sweep_seed``, in [0, 2**63).
+
+    :func:`runkit.keys.derive_seed` with :data:`SEED_SALT`: the seeds of existing sweeps are unchanged.
+    """
     return _keys.derive_seed(sweep_seed, key, SEED_SALT)
 
 
 def spec_points(spec: dict, flags=None, params=()) -> list[dict]:
-    """The points of a sweep: the spec's ``[mixture]`` overridden by ``flags``, its ``[grid]`` and ``--param`` s, its ``[[points]]``.
+    """The points of a sweep: ``[mixture]`` overridden by ``flags``; ``[grid]`` and ``params``; ``[[points]]``.
 
     Parameters
     ----------

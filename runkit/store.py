@@ -95,8 +95,8 @@ class ResultStore:
         if foreign:
             shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
             raise OutputError(
-                f"results folder {d} is not empty and was not created by {self.OWNER} (no {self.MARKER} marker; it holds "
-                f"{shown}); give a new or empty folder, nothing in it is touched")
+                f"results folder {d} is not empty and was not created by {self.OWNER} (no {self.MARKER} marker; "
+                f"it holds {shown}); give a new or empty folder, nothing in it is touched")
 
     def claim(self) -> None:
         """Create the directory (and parents) and mark it as the store's, after :meth:`check_owner`."""
