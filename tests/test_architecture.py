@@ -70,3 +70,15 @@ def test_granvisc_loads_without_esmc():
 @pytest.mark.parametrize("path", sorted((ROOT / "granvisc").glob("*.py")), ids=lambda p: p.name)
 def test_granvisc_source_imports_no_esmc(path):
     assert "esmc" not in _imported(path), path
+
+
+def test_the_command_lines_import_no_private_names():
+    """esmc's and granvisc's CLIs call public API functions only (of granvisc, esmc.sweep and runkit)."""
+    for path in (ROOT / "esmc" / "cli.py", ROOT / "granvisc" / "cli.py"):
+        for node in ast.walk(ast.parse(path.read_text(), str(path))):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] in ("granvisc", "runkit"):
+                assert not [a.name for a in node.names if a.name.startswith("_")], (path.name, node.module)
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module == "sweep":
+                assert not [a.name for a in node.names if a.name.startswith("_")], (path.name, node.module)
+    tree = ast.parse((ROOT / "esmc" / "cli.py").read_text())
+    assert not [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module == "granvisc.sweep"]
