@@ -25,6 +25,7 @@ import zipfile
 import numpy as np
 
 from runkit.canonical import sorted_json
+from runkit.files import atomic_open
 
 from .state import State
 
@@ -46,25 +47,9 @@ def save(path: str, state: State, meta: dict) -> None:
     path = os.fspath(path)
     directory = os.path.dirname(os.path.abspath(path))
     make_dir(directory)
-    tmp = f"{path}.tmp-{os.getpid()}"
     payload = {"format": FORMAT, **meta}
-    try:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, meta=np.array(sorted_json(payload)), **state.arrays())
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    try:  # make the rename durable
-        fd = os.open(directory, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-    except OSError:  # pragma: no cover - e.g. directories that cannot be opened
-        pass
+    with atomic_open(path, fsync_dir=True) as fh:  # streamed: a checkpoint may be half the machine's memory
+        np.savez(fh, meta=np.array(sorted_json(payload)), **state.arrays())
 
 
 #: A folder esmc made for checkpoints holds this (empty) file, so that esmc removes the folder when its

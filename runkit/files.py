@@ -8,12 +8,13 @@ failure.  :func:`check_output_file` checks an output before any work is done.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 import time
 from pathlib import Path
 
-__all__ = ["OutputError", "atomic_write", "atomic_write_text", "check_output_file", "output_target",
+__all__ = ["OutputError", "atomic_open", "atomic_write", "atomic_write_text", "check_output_file", "output_target",
            "existing_ancestor", "probe_directory", "makedirs", "umask"]
 
 
@@ -107,15 +108,19 @@ def check_output_file(path, label: str = "output") -> Path:
     return target
 
 
-def atomic_write(path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically; the one writer of every file granvisc, esmc and the derivations produce.
+@contextlib.contextmanager
+def atomic_open(path, *, fsync_dir: bool = False):
+    """Open ``path`` for an atomic binary write: ``with atomic_open(p) as fh: fh.write(...)``.
 
-    A temporary file in the target's directory is written, flushed and fsynced, given
-    the mode a normal new file would get (``0o666 & ~umask``, or the mode of the file it
-    replaces) and renamed over the target (:func:`os.replace`); on any failure it is
-    removed and the target is untouched.  A symlink is written through (its target is
-    replaced, the link kept); a directory, device, FIFO or socket is refused
-    (:class:`OutputError`).  Missing parent directories are created.  Returns the file written.
+    The file object is a temporary file in the target's directory; on a normal exit of
+    the block it is flushed, fsynced, given the mode a normal new file would get
+    (``0o666 & ~umask``, or the mode of the file it replaces) and renamed over the target
+    (:func:`os.replace`); on any exception it is removed and the target is untouched.  A
+    symlink is written through (its target is replaced, the link kept); a directory,
+    device, FIFO or socket is refused (:class:`OutputError`).  Missing parent directories
+    are created.  With ``fsync_dir`` the directory is fsynced after the rename (the
+    rename itself made durable).  For data that is streamed (large arrays) rather than
+    held in memory; :func:`atomic_write` is this with one ``write``.
     """
     target = output_target(path)
     makedirs(target.parent)
@@ -126,7 +131,7 @@ def atomic_write(path, data: bytes) -> Path:
     fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
+            yield fh
             fh.flush()
             os.fchmod(fh.fileno(), mode)
             os.fsync(fh.fileno())
@@ -137,7 +142,27 @@ def atomic_write(path, data: bytes) -> Path:
         except OSError:
             pass
         raise
-    return target
+    if fsync_dir:
+        try:
+            dfd = os.open(target.parent, os.O_RDONLY)
+            try:
+                os.fsync(dfd)
+            finally:
+                os.close(dfd)
+        except OSError:  # pragma: no cover - e.g. directories that cannot be opened
+            pass
+
+
+def atomic_write(path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically; the one writer of every file granvisc, esmc and the derivations produce.
+
+    :func:`atomic_open` with one write: a temporary file beside the target, flushed,
+    fsynced, renamed over it; on any failure removed and the target untouched.  Returns
+    the file written.
+    """
+    with atomic_open(path) as fh:
+        fh.write(data)
+    return output_target(path)
 
 
 def atomic_write_text(path, text: str) -> Path:
