@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import io
 import json
 import os
 import signal
@@ -304,25 +303,16 @@ def _report(res) -> str:
 
 
 def save_npz(path, res) -> None:
-    """Results (JSON summary) and time series in one ``.npz``, written atomically (temp file, fsync, rename)."""
+    """Results (JSON summary) and time series in one ``.npz``, written atomically (:func:`runkit.files.atomic_open`:
+    temp file, fsync, rename, the directory fsynced)."""
     import numpy as np
 
-    from runkit.files import atomic_write
+    from runkit.files import atomic_open
 
-    path = os.fspath(path)
     arrays = {f"series_{k}": np.asarray(v) for k, v in res.series.items()}
     arrays.update({f"replica_{k}": np.asarray(v) for k, v in res.replica_values.items()})
-    buf = io.BytesIO()
-    np.savez(buf, summary=np.array(json.dumps(res.to_dict(), sort_keys=True)), **arrays)
-    atomic_write(path, buf.getvalue())
-    try:  # make the rename durable
-        fd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-    except OSError:  # pragma: no cover
-        pass
+    with atomic_open(os.fspath(path), fsync_dir=True) as fh:
+        np.savez(fh, summary=np.array(json.dumps(res.to_dict(), sort_keys=True)), **arrays)
 
 
 class Interrupted(KeyboardInterrupt):
