@@ -315,32 +315,23 @@ def save_npz(path, res) -> None:
         np.savez(fh, summary=np.array(json.dumps(res.to_dict(), sort_keys=True)), **arrays)
 
 
-class Interrupted(KeyboardInterrupt):
-    """SIGTERM, turned into an exception in the main thread (handled like Ctrl-C)."""
-
-    signame = "SIGTERM"
-
-
 @contextlib.contextmanager
 def _sigterm_as_keyboard_interrupt():
-    """SIGTERM raises :class:`Interrupted` in the main thread while the block runs (SIGINT raises KeyboardInterrupt)."""
-    def handler(signum, frame):
-        raise Interrupted()
+    """SIGTERM raises :class:`runkit.signals.Interrupted` (a KeyboardInterrupt) in the main thread while the block runs.
 
-    try:
-        old = signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not the main thread (an embedding program): leave signals alone
-        yield
-        return
+    SIGINT raises KeyboardInterrupt; outside the main thread (an embedding program) signals are left alone.
+    """
+    from runkit.signals import install_sigterm, restore_sigterm
+
+    previous = install_sigterm()
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, old)
+        restore_sigterm(previous)
 
 
 def _is_sigterm(exc) -> bool:
-    return (isinstance(exc, Interrupted) or getattr(exc, "signum", None) == signal.SIGTERM
-            or str(exc).startswith("SIGTERM"))
+    return getattr(exc, "signum", None) == signal.SIGTERM or str(exc).startswith("SIGTERM")
 
 
 def _exit_code(exc) -> int:
