@@ -32,7 +32,7 @@ AUTO_NUMBA_MIN_POINTS = 64
 #: Newton Jacobian takes s of them), so a single 100-species point (1e6) is far above it.
 AUTO_NUMBA_MIN_COST = AUTO_NUMBA_MIN_POINTS * 2**3
 
-#: Numba options of every compiled kernel function (a kernel module's ``NUMBA_OPTIONS`` adds to them)
+#: Numba options of every compiled kernel function (a kernel module's ``NUMBA_FUNCTION_OPTIONS`` adds to them)
 NUMBA_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 
@@ -76,7 +76,7 @@ def _compiled_modules():
         # registered before execution: Numba's on-disk cache re-imports the module by name
         sys.modules[name] = mod
         spec.loader.exec_module(mod)
-        extra = getattr(mod, "NUMBA_OPTIONS", {})
+        extra = getattr(mod, "NUMBA_FUNCTION_OPTIONS", {})
         for attr, value in list(vars(mod).items()):
             if not inspect.isfunction(value):
                 continue

@@ -43,7 +43,7 @@ __all__ = ["solve_point", "solve_many", "NW1", "NW2", "NU_", "MU_", "SCALE_", "f
 prange = range
 
 #: Numba options beyond the library's defaults (granvisc._engine), by function
-NUMBA_OPTIONS = {"solve_many": {"parallel": True}}
+NUMBA_FUNCTION_OPTIONS = {"solve_many": {"parallel": True}}
 
 
 # ------------------------------------------------------------------ one point
