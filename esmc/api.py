@@ -17,10 +17,6 @@ time-step check), the driver (:mod:`esmc.driver`: :func:`simulate`,
 
 from __future__ import annotations
 
-import sys
-import types
-
-from . import driver as _driver
 from . import planner as _planner
 from . import rates as _rates
 from . import result as _result_module
@@ -56,17 +52,3 @@ _floor3 = _rates.floor3
 _jsonable = _result_module.jsonable
 _assemble = assemble
 _result = _result_module.estimates
-
-#: Names the driver looks up at run time: setting one here (``monkeypatch.setattr(esmc.api, ...)``)
-#: sets it in :mod:`esmc.driver` as well, so that it takes effect.
-_DRIVER_NAMES = frozenset({"CHUNK_SECONDS", "_run_kernel", "_execute", "plan"})
-
-
-class _Facade(types.ModuleType):
-    def __setattr__(self, name, value):
-        if name in _DRIVER_NAMES:
-            setattr(_driver, name, value)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Facade

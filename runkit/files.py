@@ -69,7 +69,7 @@ def probe_directory(d: Path, label: str, shown) -> None:
     if not d.is_dir():
         raise OutputError(f"{label} {shown}: {d} is not a directory")
     try:
-        fd, tmp = tempfile.mkstemp(dir=d, prefix=".granvisc-probe-", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".runkit-probe-", suffix=".tmp")
     except OSError as exc:
         raise OutputError(f"{label} {shown}: cannot create files in {d}: {exc.strerror or exc}") from None
     os.close(fd)

@@ -158,7 +158,7 @@ def test_resume_refuses_a_checkpoint_of_another_run(tmp_path):
 
 def test_api_interrupt_saves_and_resumes_in_process(tmp_path, monkeypatch):
     """KeyboardInterrupt between two kernel calls: checkpoint, SimulationInterrupted, exact resume."""
-    from esmc import api as S
+    from esmc import driver as S
 
     mix = granvisc.Mixture(masses=[1.0, 2.0], phi=0.15, alpha=0.7)
     kw = dict(particles=800, replicas=3, seed=5, shear=0.1, duration=30.0, theory=False)

@@ -40,6 +40,7 @@ from hypothesis import strategies as st
 import granvisc
 import esmc
 from esmc import api as A
+from esmc import driver as D
 from esmc import checkpoint as C
 from esmc import cli
 
@@ -57,14 +58,14 @@ class Reached(Exception):
 
 @contextlib.contextmanager
 def _stubbed(where):
-    """Replace the simulation (``A._execute``) and the sweep engine by the sentinel."""
+    """Replace the simulation (``D._execute``) and the sweep engine by the sentinel."""
     from runkit import tasks as runner
 
     def reach(*a, **k):
         raise Reached
 
-    saved = (A._execute, runner.run_tasks)
-    A._execute = reach
+    saved = (D._execute, runner.run_tasks)
+    D._execute = reach
     runner.run_tasks = reach
     old = os.getcwd()
     os.chdir(where)
@@ -72,7 +73,7 @@ def _stubbed(where):
         yield
     finally:
         os.chdir(old)
-        A._execute, runner.run_tasks = saved
+        D._execute, runner.run_tasks = saved
 
 
 def _outcome(argv, where):
@@ -215,7 +216,7 @@ def test_fuzz_sweep_spec_files(text, tmp_path):  # 19 cases
 def ckpt_bytes(tmp_path_factory):
     """A real checkpoint of an unfinished run of MIX x KW (kept by an interrupt after two kernel calls)."""
     path = str(tmp_path_factory.mktemp("ck") / "c.ckpt.npz")
-    real = A._run_kernel
+    real = D._run_kernel
     calls = {"n": 0}
 
     def flaky(*a, **k):
@@ -224,13 +225,13 @@ def ckpt_bytes(tmp_path_factory):
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    A._run_kernel, old_chunk = flaky, A.CHUNK_SECONDS
-    A.CHUNK_SECONDS = 0.001
+    D._run_kernel, old_chunk = flaky, D.CHUNK_SECONDS
+    D.CHUNK_SECONDS = 0.001
     try:
         with pytest.raises(esmc.SimulationInterrupted):
             esmc.simulate(MIX, checkpoint=path, **KW)
     finally:
-        A._run_kernel, A.CHUNK_SECONDS = real, old_chunk
+        D._run_kernel, D.CHUNK_SECONDS = real, old_chunk
     with open(path, "rb") as fh:
         return fh.read()
 

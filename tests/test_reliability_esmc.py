@@ -20,6 +20,7 @@ import pytest
 import granvisc
 import esmc
 from esmc import api as A
+from esmc import driver as D
 from esmc import checkpoint as C
 from esmc import cli
 from esmc._io import OutputLock, strict_bool
@@ -56,7 +57,7 @@ def no_simulation(monkeypatch):
     def refuse(*a, **k):
         raise AssertionError("the simulation started before the bad input was refused")
 
-    monkeypatch.setattr(A, "_execute", refuse)
+    monkeypatch.setattr(D, "_execute", refuse)
     from runkit import tasks as runner
 
     monkeypatch.setattr(runner, "run_tasks", refuse)
@@ -101,7 +102,7 @@ def test_item3_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, c
 
 def test_item3_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    real = A._run_kernel
+    real = D._run_kernel
     calls = {"n": 0}
 
     def flaky(*a, **k):
@@ -110,14 +111,14 @@ def test_item3_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_pat
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    monkeypatch.setattr(A, "_run_kernel", flaky)
-    monkeypatch.setattr(A, "CHUNK_SECONDS", 0.001)
+    monkeypatch.setattr(D, "_run_kernel", flaky)
+    monkeypatch.setattr(D, "CHUNK_SECONDS", 0.001)
     assert cli.main(["run", *TINY]) == 130
     err = capsys.readouterr().err
     assert "--resume" in _one_error_line(err)
     kept = list((tmp_path / ".esmc_checkpoints").glob("*.ckpt.npz"))
     assert len(kept) == 1
-    monkeypatch.setattr(A, "_run_kernel", real)
+    monkeypatch.setattr(D, "_run_kernel", real)
     assert cli.main(["run", *TINY]) == 2  # not silently restarted
     assert "--resume" in _one_error_line(capsys.readouterr().err)
     assert cli.main(["run", *TINY, "--resume"]) == 0
