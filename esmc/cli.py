@@ -68,12 +68,17 @@ def _names(text):
     return [v.strip() for v in text.split(",") if v.strip()]
 
 
+def _sci(x) -> str:
+    """``1e7`` for 10_000_000 (how the help texts print a limit)."""
+    return f"{x:.0e}".replace("e+0", "e").replace("e+", "e")
+
+
 def build_parser() -> argparse.ArgumentParser:
     # imported here, not at the top: esmc.defaults imports granvisc (numpy), which must load after
     # main() has installed its Ctrl-C/SIGTERM handling (an early interrupt is then one line)
     from granvisc.cli_args import add_mixture_args
 
-    from .defaults import CHECKPOINT_EVERY, MIXTURE, MIXTURE_LABEL, RUN
+    from .defaults import CHECKPOINT_EVERY, MAX_STEPS, MIXTURE, MIXTURE_LABEL, RUN
     from .estimate import ESTIMATORS
 
     p = argparse.ArgumentParser(prog="esmc", description="Enskog simulation Monte Carlo of uniform shear flow (granular mixtures)")
@@ -107,8 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--threads", type=int, default=None,
                    help="threads, from 1 to the number of cores numba may use (default: all of them)")
     s.add_argument("--max-steps", type=int, default=None,
-                   help="most steps (duration / time step) a run may plan (default 1e7; a larger plan is refused "
-                        "with the valid range of --time-step)")
+                   help=f"most steps (duration / time step) a run may plan (default {_sci(MAX_STEPS)}; a "
+                        "larger plan is refused with the valid range of --time-step)")
     o = r.add_argument_group("output and checkpoints")
     o.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     o.add_argument("--out", default=None, help="write results and time series to this .npz")
@@ -133,7 +138,7 @@ def _sweep_parser(sub):
     from granvisc.cli_args import add_mixture_args
     from granvisc.defaults import SHORTHAND as SHORTHAND_DEFAULTS
 
-    from .defaults import RESULTS_SUFFIX, RUN, SWEEP_OUT, SWEEP_SEED
+    from .defaults import MAX_STEPS, RESULTS_SUFFIX, RUN, SWEEP_OUT, SWEEP_SEED
     from .sweep import SWEEPABLE
 
     w = sub.add_parser(
@@ -166,7 +171,7 @@ def _sweep_parser(sub):
     s.add_argument("--replicas-per-task", type=int, default=None,
                    help="replicas per task (default: all replicas of a point in one task)")
     s.add_argument("--max-steps", type=int, default=None,
-                   help="most steps (duration / time step) a point may plan (default 1e7)")
+                   help=f"most steps (duration / time step) a point may plan (default {_sci(MAX_STEPS)})")
     s.add_argument("--no-theory", action="store_true", help="no theory columns")
     r = w.add_argument_group("output and where it runs")
     r.add_argument("--out", default=None, help=f"output CSV (default {SWEEP_OUT})")

@@ -18,7 +18,7 @@ Why these values (measured: ``benchmarks/bench_esmc_coverage.py``, ``benchmarks/
 
 from __future__ import annotations
 
-__all__ = ["RUN", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL", "SWEEP_SEED", "SWEEP_OUT",
+__all__ = ["RUN", "MAX_STEPS", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL", "SWEEP_SEED", "SWEEP_OUT",
            "RESULTS_SUFFIX"]
 
 try:  # the mixture shared with granvisc (granvisc.defaults), named after its figure
@@ -42,6 +42,9 @@ RUN = dict(
     h=3e-3,
     estimator="auto",
 )
+#: Most steps a run may plan (``max_steps=`` of :func:`esmc.simulate`, ``--max-steps``): duration / h above
+#: this is refused with the valid range of h.  A paper-size run is ~2e4 steps, a long dense one ~2e6.
+MAX_STEPS = 10_000_000
 #: Seconds between checkpoints (``checkpoint_every=``, ``--checkpoint-every``).
 CHECKPOINT_EVERY = 60.0
 #: Time-series bins of a run.

@@ -37,9 +37,8 @@ DEFAULTS = _defaults.RUN
 MIN_BURN_IN = 5.0
 #: Fewer collisions per particle than this in the measurement window: warning.
 WARN_WINDOW_COLLISIONS = 20.0
-#: Most steps a run may plan (``max_steps=`` of :func:`esmc.simulate`, ``--max-steps``): duration / h above
-#: this is refused with the valid range of h.  A paper-size run is ~2e4 steps, a long dense one ~2e6.
-MAX_STEPS = 10_000_000
+#: Most steps a run may plan (``esmc.defaults.MAX_STEPS``).
+MAX_STEPS = _defaults.MAX_STEPS
 #: Most replicas of one run.
 MAX_REPLICAS = 1_000_000
 #: Most time-series bins of one run.

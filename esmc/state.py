@@ -124,6 +124,12 @@ def particle_counts(fractions, N):
     return base
 
 
+#: Smallest positive solid fraction the simulation accepts: below it the reference collision time
+#: (the unit of time, :math:`1/\\nu \\propto 1/\\phi`) makes the fourth velocity moments (:math:`\\propto\\phi^{-4}`) overflow
+#: a double near 1e-75.  phi = 0 is the dilute limit.
+MIN_PHI = 1e-50
+
+
 def build_system(mixture, particles: int) -> System:
     """The constants of ``mixture`` (``mixture.size == 1``) simulated with ``particles`` per replica.
 
@@ -146,6 +152,9 @@ def build_system(mixture, particles: int) -> System:
     d_all = np.asarray(mixture.diameters, dtype=float).reshape(s)
     x = np.asarray(mixture.fractions, dtype=float).reshape(s)
     phi = float(np.asarray(mixture.phi).reshape(()))
+    if 0.0 < phi < MIN_PHI:
+        raise ValueError(f"phi = {phi:g}: the simulation needs phi = 0 (the Boltzmann limit) or phi >= {MIN_PHI:g} "
+                         "(its time unit, the collision time, would overflow)")
     alpha = np.asarray(mixture.alpha_ij, dtype=float).reshape(s, s)
     chi = np.asarray(mixture.chi, dtype=float).reshape(s, s)
     a_ref, b_ref = mixture.reference

@@ -48,6 +48,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import status as _st
+from .defaults import CUMULANTS, SONINE, THERMOSTAT
 from ._generated import pairs as _P
 from ._generated import sonine as _S
 from ._generated import sonine_enskog as _E
@@ -369,7 +370,7 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
                 error=error, unconverged=unconverged)
 
 
-def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str = "driven", cumulants=True,
+def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str = THERMOSTAT, cumulants=CUMULANTS,
                              *, state=None):
     """Kinetic viscosity at Sonine order ``sonine`` (this module's own solver, any N incl. 1; dense too).
 
@@ -400,7 +401,7 @@ def _check_order(sonine):
     return int(sonine)
 
 
-def shear_viscosity_sonine(mixture: Mixture, sonine=1, thermostat: str = "driven", cumulants=True, *,
+def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = THERMOSTAT, cumulants=CUMULANTS, *,
                            rtol: float = SONINE_RTOL, engine: str = "auto", on_failure: str = "raise",
                            state=None, level: int = 2) -> Result:
     """:func:`granvisc.shear_viscosity` at Sonine order ``sonine`` (1 with a bool ``cumulants`` = today's result, bit for bit).

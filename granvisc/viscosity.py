@@ -25,6 +25,7 @@ import numpy as np
 from . import _engine
 from . import fields as _f
 from . import status as _st
+from .defaults import CUMULANTS, SONINE, THERMOSTAT
 from .mixture import Mixture
 from .validate import strict_bool
 
@@ -119,8 +120,8 @@ class Result:
     zeta: np.ndarray
     pressure: np.ndarray
     status: np.ndarray
-    thermostat: str = "driven"
-    cumulants: bool | int = True
+    thermostat: str = THERMOSTAT
+    cumulants: bool | int = CUMULANTS
     mixture: Mixture | None = field(default=None, repr=False)
     #: The Sonine order N of the viscosity at every point (int array): 1 is the first Sonine
     #: approximation (46); with ``sonine="auto"`` the order chosen per point.  None for
@@ -268,7 +269,7 @@ def _scalars(scal, computed=_f.COLUMNS) -> dict:
             for name in _f.COLUMNS}
 
 
-def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool | int = True, *, sonine=1,
+def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: bool | int = CUMULANTS, *, sonine=SONINE,
                     rtol: float = SONINE_RTOL, engine: str = "auto", on_failure: str = "raise",
                     state: Result | None = None) -> Result:
     """Navier-Stokes shear viscosity of the mixture, first Sonine approximation (or order N).
@@ -345,7 +346,7 @@ def shear_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: boo
     )
 
 
-def kinetic_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: bool | int = True, *, sonine=1,
+def kinetic_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: bool | int = CUMULANTS, *, sonine=SONINE,
                       rtol: float = SONINE_RTOL, engine: str = "auto", on_failure: str = "raise",
                       state: Result | None = None) -> Result:
     """Only the homogeneous state and the kinetic part (46); collisional outputs are NaN.
@@ -367,7 +368,7 @@ def kinetic_viscosity(mixture: Mixture, thermostat: str = "driven", cumulants: b
     )
 
 
-def homogeneous_state(mixture: Mixture, cumulants: bool | int = True, *, engine: str = "auto",
+def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, engine: str = "auto",
                       on_failure: str = "raise") -> Result:
     """Only the zeroth-order homogeneous state (35): :math:`\\gamma_i`, :math:`c_i`, :math:`\\zeta^*`.
 

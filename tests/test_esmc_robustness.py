@@ -84,14 +84,16 @@ def test_measured_collision_fraction_follows_the_partial_temperatures():
 
 def test_a_time_step_that_becomes_too_large_during_the_run_is_stopped(monkeypatch):
     """Defence in depth: if a too-large h got past the plan, the run stops with a clear error."""
-    real = A.plan
+    from esmc import driver as D
+
+    real = D.plan
 
     def lax_plan(*args, **kw):
         system, params, shears, layout = real(*args, **{**kw, "h": 3e-3})
         params["h"] = 0.06  # what the kernels will use: 0.06 * omega/nu ~ 0.24 of the particles per step
         return system, params, shears, layout
 
-    monkeypatch.setattr(A, "plan", lax_plan)
+    monkeypatch.setattr(D, "plan", lax_plan)
     mix = granvisc.Mixture(mass_ratio=2.0, x1=0.5, phi=0.3, alpha=0.9)
     with pytest.raises(ValueError, match="too large for the collision rate reached during the run"):
         esmc.simulate(mix, particles=500, replicas=2, duration=60.0, theory=False)

@@ -33,7 +33,7 @@ def test_check_detects_stale_and_edited_code(tmp_path, monkeypatch):
     shutil.copy(ROOT / "derivations" / "viscosity.py", src / "viscosity.py")
     target = gen / "pairs.py"
     target.write_text(target.read_text().replace("sqrt(pi)", "sqrt(pi + 0)", 1))
-    assert [p for p in _manifest.check() if "edited by hand" in p] == [f"granvisc/_generated/pairs.py: edited by hand (content hash mismatch)"]
+    assert [p for p in _manifest.check() if "edited by hand" in p] == ["granvisc/_generated/pairs.py: edited by hand (content hash mismatch)"]
 
 
 @pytest.mark.sympy
@@ -76,11 +76,12 @@ def test_generated_functions_equal_their_derivations():
     sp = pytest.importorskip("sympy")
     import importlib
 
-    from derivations import emit_kernel as codegen
+    from derivations import emit_kernel
     from derivations.symbols import alpha, b1, b2, mu
 
     rng = __import__("numpy").random.default_rng(5)
-    mods = {"pairs": codegen.pair_functions, "fast": codegen.fast_functions, "monodisperse": codegen.monodisperse_functions}
+    mods = {"pairs": emit_kernel.pair_functions, "fast": emit_kernel.fast_functions,
+            "monodisperse": emit_kernel.monodisperse_functions}
     for modname, make in mods.items():
         gen = importlib.import_module(f"granvisc._generated.{modname}")
         for fn in make():

@@ -23,11 +23,9 @@ N = F.NMAX
 
 # ------------------------------------------------------------------ staleness, structure
 def test_generated_sonine_code_is_current():
-    from derivations import _manifest
-    from derivations import _manifest as _sonine_manifest  # one manifest for every generated module
+    from derivations import _manifest  # one manifest for every generated module, the Sonine ones included
 
-    assert _sonine_manifest.check() == []
-    assert _manifest.check() == []  # the existing modules are untouched by the new manifest
+    assert _manifest.check() == []
 
 
 def test_norms_and_dilation_follow_the_laguerre_recurrences():
