@@ -15,4 +15,5 @@ chapters:
     sections:
       - file: api/granvisc
       - file: api/esmc
+      - file: api/runkit
   - file: references

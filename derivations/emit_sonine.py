@@ -108,7 +108,7 @@ def sonine_functions():
 
 MODULE_DOC = "Sonine-order matrix elements of the shear-viscosity problem (dilute, Maxwellian references)."
 ENSKOG_DOC = ("Enskog shift terms at Sonine order N and the homogeneous-state moments with Sonine coefficients "
-              "a_2..a_K\n(stages 3-4 of the Sonine-order issue; derivations/sonine_enskog.py).")
+              "a_2..a_K\n(derivations/sonine_enskog.py).")
 
 
 ENSKOG_PAIR_DOC = """

@@ -18,7 +18,7 @@ matrix elements (47)-(48) of the seed paper:
 
 :math:`L_ih = -(J_{ii}[f_i^{(0)},h] + J_{ii}[h,f_i^{(0)}] + \\sum_{j\\ne i}J_{ij}[h,f_j^{(0)}])`,
 :math:`M_ih_j = -J_{ij}[f_i^{(0)},h_j]` (B4)-(B5), here with Maxwellian references
-(:math:`c_i = 0`, the first stage of the Sonine-order issue).  For p = q = 0 they are
+(:math:`c_i = 0`).  For p = q = 0 they are
 :func:`derivations.viscosity.tau_first_slot_pair` and ``tau_second_slot_pair`` at c = 0
 (checked exactly, ``tests/test_sonine.py::test_first_order_is_todays_tau``).
 

@@ -1,6 +1,6 @@
 """Enskog terms at general Sonine order, and the homogeneous state with Sonine coefficients a_2..a_K.
 
-Stage 3 and 4 of the Sonine-order issue; the engine is :mod:`derivations.sonine`'s
+The engine is :mod:`derivations.sonine`'s
 (scalar invariants of :math:`y, g, \\hat\\sigma`, closed-form monomial integrals).
 
 **Shift term at order N (stage 3).**  Projecting the first-order equation (B7) on

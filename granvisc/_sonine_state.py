@@ -232,7 +232,7 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
 
 def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
                              maxiter: int = 50, linear: bool = True) -> SonineState:
-    """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K} (stage 4 of the Sonine-order issue).
+    """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K}.
 
     K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants
     False/True; ``a = c/2``); K in 3..KMAX solves the moment equations of ``_kstate_eval`` for

@@ -1,4 +1,4 @@
-"""Shear viscosity beyond the first Sonine approximation (stages 2-4 of the Sonine-order issue).
+"""Shear viscosity beyond the first Sonine approximation: the Chapman-Enskog solution to Sonine order N.
 
 The first-order distribution is expanded in N Sonine polynomials
 (Chapman-Cowling Ch. 7; Garzo-Dufty PRE 59, 5895 (1999))

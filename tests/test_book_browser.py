@@ -47,7 +47,7 @@ CHROMIUM = Path(os.environ.get("GRANVISC_CHROMIUM", "/usr/bin/chromium"))
 CHROMEDRIVER = Path(os.environ.get("GRANVISC_CHROMEDRIVER", "/usr/bin/chromedriver"))
 REQUIRED = os.environ.get("GRANVISC_BOOK_REQUIRED", "") == "1"
 
-#: The seven chapters of issue 4; each must be a built page.
+#: The seven chapters the book must have; each must be a built page.
 CHAPTERS = [
     "quickstart.html",
     "theory.html",

@@ -6,7 +6,7 @@ from derivations/: Gauss-Hermite in the centre-of-mass velocity, a Gauss rule fo
 rho^2 exp(-rho^2) in |g|, the hemisphere Theta(sigma.g) exactly with the pole along g-hat.
 Every rule is exact for the polynomial degrees that occur, so the cubature is exact up to
 rounding; `test_cubature_orders_agree` measures that from two orders, and the comparisons
-below are at 1e-10 relative (the issue asks for <= 1e-8; the measured agreement is 1e-14).
+below are at 1e-10 relative (the required agreement is <= 1e-8; the measured one is 1e-14).
 """
 
 import mpmath

@@ -1,4 +1,4 @@
-"""Regression tests of the esmc half of the reliability issue (items 3, 10, 11, 12, 14 and the smaller ones).
+"""Regression tests of the esmc half of the reliability review (items 3, 10, 11, 12, 14 and the smaller ones).
 
 Each test names the defect it pins.  Runs are tiny (200 particles, 2 replicas, a few
 collision times: well under a second of simulation); anything that could crash the

@@ -1,4 +1,4 @@
-"""Regressions of the reliability issue, granvisc side (items 1-14 and the smaller ones).
+"""Regressions of the reliability review, granvisc side (items 1-14 and the smaller ones).
 
 Each test names the item it pins down.  Expected values come from independent sources
 (another API path, the 50-digit reference, the definition of a file mode), never from

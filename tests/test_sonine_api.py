@@ -1,4 +1,4 @@
-"""The public API of the Sonine order (the Sonine-order issue, stage 6).
+"""The public API of the Sonine order.
 
 ``gv.shear_viscosity(mix, sonine=N | "auto", rtol=...)``, ``cumulants=K``, the ``Result``
 fields ``sonine`` and ``truncation_error``, the status bit ``SONINE_UNCONVERGED``, the same
@@ -61,7 +61,7 @@ def test_rtol_default_is_one_constant():
 
     from granvisc import viscosity as V
 
-    assert V.SONINE_RTOL == 1e-4 and GS.SONINE_RTOL is V.SONINE_RTOL  # the issue's default, defined once
+    assert V.SONINE_RTOL == 1e-4 and GS.SONINE_RTOL is V.SONINE_RTOL  # the documented default, defined once
     for fn in (gv.shear_viscosity, gv.kinetic_viscosity, GS.shear_viscosity_sonine):
         assert inspect.signature(fn).parameters["rtol"].default is V.SONINE_RTOL
 

@@ -1,4 +1,4 @@
-"""Numerical stability over the whole parameter space (issue 5).
+"""Numerical stability over the whole parameter space.
 
 Wide ranges: alpha in [0.05, 1] (and within 1e-12 of 1), m1/m2 in [1e-3, 1e3], sigma1/sigma2 in
 [0.1, 10], mole fractions in [0, 1] (and within 1e-12 of 0 and 1), phi in [0, 0.5], up to 5
@@ -61,7 +61,7 @@ def _assert_matches_reference(mix, r, rel=1e-9, abs_=1e-15):
 def test_binary_agrees_with_50_digits(alpha, mr, sr, x1, phi, thermostat, cumulants):
     """The float kernel against mpmath at 50 digits: rounding error below 1e-9 everywhere it has a solution.
 
-    1e-9 is the issue's bound; the measured worst case over thousands of points is ~1e-12 (c near
+    1e-9 is the required bound; the measured worst case over thousands of points is ~1e-12 (c near
     alpha = 1), the rest ~1e-14.
     """
     mix = _quiet_mixture(mass_ratio=mr, size_ratio=sr, x1=x1, phi=phi, alpha=alpha)

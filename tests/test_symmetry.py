@@ -47,7 +47,7 @@ def test_exchange_1_2(m, d, x1, phi, a, thermostat):
     if r.status & gv.status.FATAL:
         return
     # the two solves start their root searches on opposite sides; both stop within 1e-13
-    # in ln(T1/T2), so outputs agree to ~1e-13: 1e-12 is the bound
+    # in ln(T1/T2), so outputs agree to ~1e-13: 1e-12 is the required bound
     _assert_permuted(r, rp, [1, 0], rel=1e-12)
 
 
