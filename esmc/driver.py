@@ -2,8 +2,8 @@
 
 :func:`simulate` plans a run (:func:`esmc.planner.plan`), resumes it from its
 checkpoint if asked, runs the kernel (:func:`esmc.advance.advance`) in chunks of
-about :data:`CHUNK_SECONDS` until every replica has done the planned steps, and
-assembles the estimates (:func:`esmc.result.assemble`).  Between chunks it saves
+about ``CHUNK_SECONDS`` until every replica has done the planned steps, and
+assembles the estimates (``esmc.result.assemble``).  Between chunks it saves
 checkpoints, updates the progress bar, acts on SIGINT/SIGTERM (checkpoint, then
 :class:`SimulationInterrupted`) and checks the time step against the collision
 rate at the partial temperatures reached (:func:`esmc.rates.check_time_step`).

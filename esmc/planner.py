@@ -1,7 +1,7 @@
 """The run planner: input checks, the time step, burn-in, steps and bins of a run, and the warnings about them.
 
 :func:`plan` validates the inputs of :func:`esmc.simulate` (and of
-:func:`esmc.simulate_block`, ``esmc run``, ``esmc sweep``), checks the time step
+``esmc.simulate_block``, ``esmc run``, ``esmc sweep``), checks the time step
 against the collision rate (:func:`esmc.rates.check_time_step`), chooses
 ``h="auto"`` and ``burn_in="auto"``, lays the run out in steps and time-series
 bins, and returns the run's parameters (the record a checkpoint and a block

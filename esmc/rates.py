@@ -3,7 +3,7 @@
 The ESMC splits every step into free streaming and collisions, an :math:`O(\\Delta t)`
 approximation that holds while the fraction of a species' particles colliding in
 one step stays small against 1.  :func:`collision_fractions` gives that fraction
-for Maxwellians at given partial temperatures, :func:`measured_fraction` at the
+for Maxwellians at given partial temperatures, ``measured_fraction`` at the
 partial temperatures a running state has reached, and :func:`check_time_step` is
 the one check of the time step against it, used by the planner (before the run,
 :func:`esmc.planner.plan`) and by the run loop (during it, :mod:`esmc.driver`).
@@ -132,7 +132,7 @@ def check_time_step(h: float, fraction: float, *, where: str = "", after_steps: 
         Time step :math:`\\nu\\Delta t` [-].
     fraction : float
         Largest fraction of a species' particles colliding in one step [-]
-        (:func:`collision_fractions` before the run, :func:`measured_fraction` during it).
+        (:func:`collision_fractions` before the run, ``measured_fraction`` during it).
     where : str
         Before the run: where the fraction was evaluated, for the messages (e.g.
         ``" at the stationary temperature ratios T_i/T = ..."``; empty: at equal temperatures).
@@ -140,7 +140,7 @@ def check_time_step(h: float, fraction: float, *, where: str = "", after_steps: 
         During the run: the steps done when ``fraction`` was measured at the partial
         temperatures reached (``None``: the check before the run).
     warn : bool
-        Warn above :data:`WARN_COLLISIONS_PER_STEP` (``False`` where that was warned about already).
+        Warn above ``WARN_COLLISIONS_PER_STEP`` (``False`` where that was warned about already).
     stacklevel : int
         Of the warning, as for :func:`warnings.warn` called by the caller.
 
@@ -153,7 +153,7 @@ def check_time_step(h: float, fraction: float, *, where: str = "", after_steps: 
     ------
     ValueError
         ``fraction > MAX_COLLISIONS_PER_STEP``; the message gives the h that would
-        put it at :data:`AUTO_COLLISIONS_PER_STEP` (that of ``h="auto"``).
+        put it at ``AUTO_COLLISIONS_PER_STEP`` (that of ``h="auto"``).
 
     Warns
     -----

@@ -1,9 +1,9 @@
 """The result of a run: :class:`SimulationResult`, its JSON summary, and the estimates from window averages.
 
-:func:`assemble` turns a finished :class:`esmc.state.State` into a
+``assemble`` turns a finished :class:`esmc.state.State` into a
 :class:`SimulationResult`; :func:`combine` does the same for the replica blocks
-of :func:`esmc.simulate_block` (``esmc sweep``), bit for bit the numbers
-:func:`esmc.simulate` gives for the whole run: both go through :func:`estimates`.
+of ``esmc.simulate_block`` (``esmc sweep``), bit for bit the numbers
+:func:`esmc.simulate` gives for the whole run: both go through ``estimates``.
 """
 
 from __future__ import annotations
@@ -229,7 +229,7 @@ def assemble(mixture, system, params, shears, run, state, wall, collision_fracti
 
 
 def estimates(mixture, system, params, shears, rv, cand, coll, raises, wall, theory, ts, extra):
-    """The :class:`SimulationResult` from per-replica window averages ``rv`` (shared by :func:`assemble` and :func:`combine`)."""
+    """The :class:`SimulationResult` from per-replica window averages ``rv`` (shared by ``assemble`` and :func:`combine`)."""
     R = params["replicas"]
     rv = dict(rv)
     rv["shear"] = np.asarray(shears, float)

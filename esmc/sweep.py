@@ -100,7 +100,7 @@ def load_spec(path) -> dict:
 def derive_seed(sweep_seed: int, key: str) -> int:
     """The seed of the point ``key`` in a sweep seeded with ``sweep_seed``, in [0, 2**63).
 
-    :func:`runkit.keys.derive_seed` with :data:`SEED_SALT`: the seeds of existing sweeps are unchanged.
+    :func:`runkit.keys.derive_seed` with ``SEED_SALT``: the seeds of existing sweeps are unchanged.
     """
     return _keys.derive_seed(sweep_seed, key, SEED_SALT)
 

@@ -1,7 +1,7 @@
 """The named scalar outputs of a calculation: one list for the kernel, :class:`~granvisc.Result` and the tables.
 
-The per-point kernel (:mod:`granvisc._kernel`) writes one row of :data:`NSCALARS`
-floats per parameter point, at the column indices below; :mod:`granvisc.viscosity`
+The per-point kernel (``granvisc._kernel``) writes one row of :data:`NSCALARS`
+floats per parameter point, at the column indices below; ``granvisc.viscosity``
 reads the row back by the same names into the :class:`~granvisc.Result` attributes of
 the same names, and the sweep tables (:mod:`granvisc.sweep`) have one column per name.
 All are in the reduced units (60)-(61).

@@ -7,7 +7,7 @@ outputs there are NaN (or an error is raised, see ``on_failure``).  The soft bit
 (:data:`LARGE_CUMULANT`, :data:`SONINE_UNCONVERGED`) keep the numbers and say that
 they are doubtful.
 
-The one definition of the bits: the kernel (:mod:`granvisc._kernel`) imports them from here.
+The one definition of the bits: the kernel (``granvisc._kernel``) imports them from here.
 """
 
 from __future__ import annotations

@@ -121,7 +121,7 @@ class SpecError(ValueError):
     """A sweep specification (file or flags) that cannot be run; the message names the entry."""
 
 
-#: Name of the file that marks a results folder of a sweep (of granvisc's and esmc's: kept for the folders on disk).
+#: The file that marks a results folder of a sweep (the same for granvisc and esmc, as the folders on disk have it).
 MARKER = ".granvisc-results"
 #: How the errors of a missing optional dependency (Dask, pyarrow) say to install it.
 INSTALL_EXTRA = "pip install 'granvisc[dask]'"

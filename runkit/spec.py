@@ -70,8 +70,9 @@ class SpecFormat:
 
         Raises
         ------
-        error
-            For a missing file, bad TOML, unknown entries, or what a check refuses (named).
+        ValueError
+            The format's ``error`` class (a ``ValueError`` subclass of the client): for a
+            missing file, bad TOML, unknown entries, or what a check refuses (named).
         """
         try:
             import tomllib

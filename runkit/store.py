@@ -27,9 +27,9 @@ class ResultWarning(UserWarning):
 
 
 def check_output_dir(path, label: str = "results folder", store=None) -> Path:
-    """Check, before any work, that ``path`` can serve as a results folder (see :meth:`ResultStore.claim`).
+    """Check, before any work, that ``path`` can serve as a results folder (see :meth:`runkit.store.ResultStore.claim`).
 
-    ``store`` is the client's :class:`ResultStore` subclass (default: :class:`ResultStore`).
+    ``store`` is the client's :class:`runkit.store.ResultStore` subclass (default: that class).
     """
     p = Path(path)
     if p.exists() and not p.is_dir():
@@ -46,7 +46,7 @@ class ResultStore:
     ``<key>.npz`` (arrays, plus the other items as JSON in ``__json__``),
     otherwise as ``<key>.json``.  Files are written atomically.  A file that cannot
     be read, or whose content is not a result (truncated, empty, garbled, crafted),
-    counts as missing: :func:`run_tasks` warns, naming the file, and recomputes it.
+    counts as missing: ``run_tasks`` warns, naming the file, and recomputes it.
 
     Ownership.  The directory is marked by a file :attr:`MARKER` when the
     store creates it or adopts an empty one (:meth:`claim`); a non-empty directory
@@ -84,7 +84,7 @@ class ResultStore:
                       if not (p.name == self.MARKER or _KEY_FILE.match(p.name) or self._tmp_file().match(p.name)))
 
     def check_owner(self) -> None:
-        """Raise :class:`OutputError` unless the directory is absent, empty, marked, or holds only result files."""
+        """Raise ``OutputError`` unless the directory is absent, empty, marked, or holds only result files."""
         d = self.directory
         if d.is_symlink() or (d.exists() and not d.is_dir()):
             if not d.is_dir():

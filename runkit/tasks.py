@@ -61,7 +61,7 @@ class Task:
     Attributes
     ----------
     key : str
-        Hash of everything the result depends on (:func:`key_of`); the file name.
+        Hash of everything the result depends on (``key_of``); the file name.
     func : str
         ``"package.module:function"``; called as ``function(**args)`` in a worker,
         it returns a dict of JSON-able values and/or numpy arrays.
@@ -98,7 +98,7 @@ class RunStats:
     recomputed : int
         Result files found damaged (unreadable or not a result) and computed again.
     keys : list of str
-        The keys of the sweep's tasks (for :meth:`ResultStore.discard`).
+        The keys of the sweep's tasks (for :meth:`runkit.store.ResultStore.discard`).
     """
 
     total: int
@@ -220,7 +220,7 @@ def run_tasks(
 
     Signals.  SIGTERM is handled like Ctrl-C while this runs (in the main thread, see
     :func:`runkit.signals.deferred_signals`): at the next safe point the pool's workers are stopped,
-    finished results are kept, and :class:`Interrupted` (a ``KeyboardInterrupt``) is
+    finished results are kept, and ``Interrupted`` (a ``KeyboardInterrupt``) is
     raised; a task computed in this process is interrupted at once.  Pool workers also die with this process if it is
     killed outright (``_die_with_parent``).
 
@@ -228,7 +228,7 @@ def run_tasks(
     ----------
     tasks : iterable of Task
         Duplicated keys are run once.
-    store : ResultStore
+    store : runkit.store.ResultStore
     workers : int, optional
         Local worker processes (default: all cores).  1: run in this process.
     scheduler : str, optional
@@ -245,7 +245,7 @@ def run_tasks(
         ``validate(task, result)`` raises ``ValueError`` (or any exception) if a result read
         back from ``store`` does not belong to ``task`` (wrong columns, lengths, ...).  Every
         finished file is read back before it is reused; one that cannot be read or fails this
-        check counts as missing: a :class:`ResultWarning` names the file and it is recomputed.
+        check counts as missing: a ``ResultWarning`` names the file and it is recomputed.
     dask_install : str
         How to install Dask, as the error of ``scheduler``/``dask_local`` without it says (the client's extra).
 
