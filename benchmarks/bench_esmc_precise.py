@@ -63,4 +63,6 @@ else:
         rows.append(dict(seed=8_000_000 + i, eta=r.eta, stderr=r.eta_stderr, lo=r.eta_ci95[0], hi=r.eta_ci95[1],
                          bias_removed=r.eta_bias, wall=time.perf_counter() - t))
         print(rows[-1], flush=True)
-    json.dump(dict(replicas=R, particles=10000, duration=40.0, rows=rows, load_average_1min=os.getloadavg()[0]), open(sys.argv[4], "w"), indent=1)
+        with open(sys.argv[4], "w") as fh:  # after every run: a stopped benchmark keeps what it finished
+            json.dump(dict(replicas=R, particles=10000, duration=40.0, rows=rows, load_average_1min=os.getloadavg()[0]),
+                      fh, indent=1)
