@@ -11,9 +11,9 @@ Why these values (measured: ``benchmarks/bench_esmc_coverage.py``, ``benchmarks/
     ``eta_bias``) at the price of ~2x the noise of the plateau at 0.1.
 ``burn_in = "auto"``
     5 relaxation times of the slowest species (``esmc.api.relaxation_times``), at least 5.
-``particles = 10000, replicas = 64, duration = 40``
+``particles = 10000, replicas = 80, duration = 40``
     Many replicas, short runs: at Fig. 5's point a 95 % total error (bias included) of about
-    1 % in about 5 s on 2 idle cores (``book/data/benchmarks/esmc_error_curve.json``).  Short
+    1 % in about 7 s on 2 idle cores (``book/data/benchmarks/esmc_error_curve.json``).  Short
     runs, because the shear heats the system and :math:`a^*(t)` decays, so the late part of a
     long run adds noise but little signal: 2500 particles x 64 replicas x 40 had the error of
     20000 x 8 x 100, 2.5 times the particle-time.  10000 particles per replica, because
@@ -40,7 +40,7 @@ MIXTURE_LABEL = "Fig. 5's point"
 #: Run parameters of :func:`esmc.simulate`, ``esmc run`` and ``esmc sweep`` (per point).
 RUN = dict(
     particles=10000,
-    replicas=64,
+    replicas=80,
     seed=1,
     shear=(0.1, 0.2),
     duration=40.0,
