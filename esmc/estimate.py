@@ -7,7 +7,7 @@ correlations is needed.
 
 Two estimators of :math:`\\eta^* = -\\lim P^*_{xy}/a^*` (eq. (64)):
 
-``"plateau"`` (the default)
+``"plateau"`` (one shear rate; the default before the two-rate line)
     The time average over the window :math:`s > s_{\\rm burn}` (:math:`s = \\int\\nu dt`)
     of :math:`-P^*_{xy}(t)/a^*(t)`, per replica, then the mean over replicas.
     :math:`P^k_{xy}` relaxes from the Maxwellian start as :math:`e^{-t/\\tau}`,
@@ -23,8 +23,7 @@ Two estimators of :math:`\\eta^* = -\\lim P^*_{xy}/a^*` (eq. (64)):
     default :math:`a^*(0) = 0.1`, which heats to a mean :math:`a^* \\approx 0.07` over 60
     collision times, is biased by -0.17 % (Fig. 5) to -0.3 % (dilute): below the
     noise of runs of seconds, while the noise (which scales as :math:`1/a^*`) is
-    3x lower than at :math:`a^* = 0.025`.  This is the estimator with the smallest total
-    error per CPU second among those tried (see the benchmark's ``curve``).
+    3x lower than at :math:`a^* = 0.025`.  (The note below corrects these biases.)
 
 ``"extrapolate"``
     Replicas at several shear rates; the per-rate plateau values are fitted
