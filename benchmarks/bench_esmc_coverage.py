@@ -41,7 +41,6 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 import time
 import warnings
 
@@ -49,6 +48,7 @@ import numpy as np
 
 import esmc
 import granvisc
+from runkit.files import atomic_write_text
 from granvisc.defaults import FIG5_MIXTURE
 
 #: Exact dilute elastic eta*: 5/8 (first Sonine order) x 1.016034 (all orders; Chapman & Cowling).
@@ -78,10 +78,7 @@ def _commit():
 
 
 def _write(doc, out):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(out)), suffix=".tmp")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(doc, fh, indent=1)
-    os.replace(tmp, out)
+    atomic_write_text(out, json.dumps(doc, indent=1))
 
 
 def _meta():

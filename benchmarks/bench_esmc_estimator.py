@@ -43,6 +43,7 @@ import granvisc
 import esmc
 from esmc.estimate import fit_a2
 from granvisc.defaults import FIG5_MIXTURE
+from runkit.files import atomic_write_text
 
 #: Exact dilute elastic eta* (Chapman & Cowling: 5/8 x 1.016034).
 ETA_DILUTE = 5.0 / 8.0 * 1.016034
@@ -142,7 +143,6 @@ def curve(ref_path, seeds, out=None, grid=None):
     if out:
         import datetime
         import subprocess
-        import tempfile
 
         try:
             commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
@@ -154,10 +154,7 @@ def curve(ref_path, seeds, out=None, grid=None):
                    shear=list(esmc.DEFAULTS["shear"]), cpu_count=os.cpu_count(),
                    load_average_1min=os.getloadavg()[0], date=datetime.date.today().isoformat(), commit=commit,
                    script="benchmarks/bench_esmc_estimator.py curve", rows=table)
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(out)), suffix=".tmp")
-        with os.fdopen(fd, "w") as fh:
-            json.dump(doc, fh, indent=1)
-        os.replace(tmp, out)
+        atomic_write_text(out, json.dumps(doc, indent=1))
 
 
 def main():

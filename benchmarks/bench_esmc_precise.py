@@ -26,6 +26,7 @@ import esmc
 import granvisc
 from esmc.estimate import eta_estimate
 from granvisc.defaults import FIG5_MIXTURE
+from runkit.files import atomic_write_text
 mix = granvisc.Mixture(**FIG5_MIXTURE)
 warnings.simplefilter("ignore")
 part = sys.argv[1]
@@ -53,7 +54,7 @@ if part == "reference":
                wall_seconds=time.perf_counter() - t0, cpu_count=os.cpu_count(), load_average_1min=os.getloadavg()[0],
                script="benchmarks/bench_esmc_precise.py reference")
     print(json.dumps(doc, indent=1))
-    json.dump(doc, open(sys.argv[4], "w"), indent=1)
+    atomic_write_text(sys.argv[4], json.dumps(doc, indent=1))
 else:
     R = int(sys.argv[2]); n = int(sys.argv[3])
     rows = []
@@ -63,6 +64,6 @@ else:
         rows.append(dict(seed=8_000_000 + i, eta=r.eta, stderr=r.eta_stderr, lo=r.eta_ci95[0], hi=r.eta_ci95[1],
                          bias_removed=r.eta_bias, wall=time.perf_counter() - t))
         print(rows[-1], flush=True)
-        with open(sys.argv[4], "w") as fh:  # after every run: a stopped benchmark keeps what it finished
-            json.dump(dict(replicas=R, particles=10000, duration=40.0, rows=rows, load_average_1min=os.getloadavg()[0]),
-                      fh, indent=1)
+        # after every run: a stopped benchmark keeps what it finished
+        atomic_write_text(sys.argv[4], json.dumps(dict(replicas=R, particles=10000, duration=40.0, rows=rows,
+                                                       load_average_1min=os.getloadavg()[0]), indent=1))

@@ -71,7 +71,7 @@ def main():
     ap.add_argument("--seconds", type=float, default=1.0, help="wall time of one repeat")
     args = ap.parse_args()
     top = _numba.max_threads()
-    print(f"ESMC kernel speed at Fig. 5's point (m1/m2=4, x1=1/2, phi=0.2, alpha=0.8), a*(0)=0.1, nu*dt=3e-3")
+    print("ESMC kernel speed at Fig. 5's point (m1/m2=4, x1=1/2, phi=0.2, alpha=0.8), a*(0)=0.1, nu*dt=3e-3")
     print(f"numba threads available: {top}; medians of {args.repeats} repeats of ~{args.seconds:g} s\n")
     print(f"{'N/replica':>10} {'replicas':>8} {'threads':>7} | {'candidates/s/core':>17} {'accepted/s':>11} "
           f"{'cand/step':>9} {'us/step/core':>12}")
