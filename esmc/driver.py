@@ -36,6 +36,9 @@ __all__ = ["simulate", "simulate_block", "SimulationInterrupted", "CHUNK_SECONDS
 
 #: Target wall time of one kernel call [s] (progress, Ctrl-C latency).
 CHUNK_SECONDS = 0.2
+#: Fewest steps of a chunk (see :func:`_execute`): a run of many replicas has longer chunks
+#: (a signal is then acted on within a few seconds) rather than cache-cold ones.
+MIN_CHUNK_STEPS = 256
 
 
 class SimulationInterrupted(KeyboardInterrupt):
@@ -187,7 +190,11 @@ def _execute(system, params, run, cfg, state, *, threads, progress, checkpoint, 
         # a guess of the cost of one step of all replicas: 50 ns per candidate
         # and 1 us per replica-step, shared by the threads
         step_cost = R * (5e-8 * cand_step + 1e-6) / min(nthreads, R)
-        chunk = max(1, min(int(CHUNK_SECONDS / step_cost), total // 20))
+        # but never fewer than MIN_CHUNK_STEPS steps (or a 20th of the run): each chunk brings
+        # every replica's particles back into the cache, which costs as much as ~100 steps of
+        # a 10 000-particle replica; thousands of replicas would otherwise run 3x slower
+        floor = max(1, min(MIN_CHUNK_STEPS, total // 20))
+        chunk = max(floor, min(int(CHUNK_SECONDS / step_cost), total // 20))
         from tqdm import tqdm
 
         bar = tqdm(
@@ -195,6 +202,7 @@ def _execute(system, params, run, cfg, state, *, threads, progress, checkpoint, 
             desc=f"esmc {R}x{system.N}", dynamic_ncols=True, leave=True,
         )
         last_save = time.perf_counter()
+        next_check = 0.0
         first = True
         try:
             with _deferred_signals() as noted:
@@ -208,17 +216,23 @@ def _execute(system, params, run, cfg, state, *, threads, progress, checkpoint, 
                     now = int(state.ist[:, IS_STEP].min())
                     bar.update(now - done)
                     if not first and el > 0:
-                        chunk = max(1, min(int(chunk * CHUNK_SECONDS / el) + 1, 4 * chunk))
+                        chunk = max(floor, min(int(chunk * CHUNK_SECONDS / el) + 1, 4 * chunk))
                     first = False
-                    # the time step against the collision rate at the partial temperatures reached
-                    frac = measured_fraction(system, state, h)
-                    if math.isfinite(frac):
-                        seen.collision_fraction = max(seen.collision_fraction, frac)
-                        try:
-                            warned = check_time_step(h, frac, after_steps=now, warn=not warned, stacklevel=3) or warned
-                        except ValueError:
-                            bar.close()
-                            raise
+                    # the time step against the collision rate at the partial temperatures reached: at
+                    # most 10 % of the run's time (the check is O(replicas) Python, the chunks are
+                    # ~CHUNK_SECONDS each), and always after the last chunk
+                    if now >= total or time.perf_counter() >= next_check:
+                        t_check = time.perf_counter()
+                        frac = measured_fraction(system, state, h)
+                        next_check = time.perf_counter() + 10.0 * (time.perf_counter() - t_check)
+                        if math.isfinite(frac):
+                            seen.collision_fraction = max(seen.collision_fraction, frac)
+                            try:
+                                warned = check_time_step(h, frac, after_steps=now, warn=not warned,
+                                                         stacklevel=3) or warned
+                            except ValueError:
+                                bar.close()
+                                raise
                     if checkpoint is not None and time.perf_counter() - last_save >= checkpoint_every:
                         save()
                         last_save = time.perf_counter()
