@@ -59,7 +59,7 @@ POINTS = {
     "fig5": dict(FIG5_MIXTURE),
     "strong": dict(masses=[1.0], phi=0.0, alpha=0.5),
 }
-REFERENCE_FILES = {"fig5": "esmc_reference_fig5_a09.json", "strong": "esmc_reference_strong.json"}
+REFERENCE_FILES = {"fig5": "esmc_reference_fig5_precise.json", "strong": "esmc_reference_strong.json"}
 #: The long runs of a reference: 3 shear rates x 16 replicas, 4x the particles, 2.5x the duration of the default.
 REFERENCE_RUN = dict(particles=20000, replicas=48, shear=(0.05, 0.1, 0.2), duration=100.0, seed=10**6)
 #: The old `esmc run` defaults (before the defaults were unified).

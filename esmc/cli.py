@@ -4,7 +4,7 @@ Examples
 --------
 ``esmc run``
     The default run (esmc.defaults: Fig. 5's point m1/m2 = 4, x1 = 1/2, phi = 0.2, alpha = 0.9;
-    replicas at a*(0) = 0.1 and 0.2, eta* extrapolated to a* -> 0; about 7 s of simulation, +-1 % at 95 %).
+    replicas at a*(0) = 0.1 and 0.2, eta* extrapolated to a* -> 0; about 8 s of simulation, +-1 % at 95 %).
 ``esmc run --mass-ratio 4 --size-ratio 1 --x1 0.5 --phi 0.2 --alpha 0.9 --particles 100000 --replicas 10 --seed 1 --json --out run.npz``
     The paper's run size; JSON summary on stdout, results and time series in ``run.npz``.
 ``esmc run ... --resume``

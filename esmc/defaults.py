@@ -13,7 +13,7 @@ Why these values (measured: ``benchmarks/bench_esmc_coverage.py``, ``benchmarks/
     5 relaxation times of the slowest species (``esmc.api.relaxation_times``), at least 5.
 ``particles = 10000, replicas = 80, duration = 40``
     Many replicas, short runs: at Fig. 5's point a 95 % total error (bias included) of about
-    1 % in about 7 s on 2 idle cores (``book/data/benchmarks/esmc_error_curve.json``).  Short
+    1 % in about 8 s on 2 idle cores (``book/data/benchmarks/esmc_error_curve.json``).  Short
     runs, because the shear heats the system and :math:`a^*(t)` decays, so the late part of a
     long run adds noise but little signal: 2500 particles x 64 replicas x 40 had the error of
     20000 x 8 x 100, 2.5 times the particle-time.  10000 particles per replica, because
