@@ -1,7 +1,8 @@
 """The mixture flags of the command lines (``granvisc``, ``esmc run``, ``esmc sweep``), declared once.
 
 ``--mass-ratio --size-ratio --x1`` (binary shorthand) or ``--masses --diameters
---fractions`` (any number of species), ``--phi`` and ``--alpha``.  Their argparse
+--fractions`` (any number of species), ``--phi``, ``--alpha`` and ``--dimension`` (3 spheres,
+2 disks).  Their argparse
 default is None (a flag given overrides a sweep spec's ``[mixture]``; unset, the
 command applies its defaults); the help texts print the defaults the command
 passes, read from ``granvisc.defaults`` / ``esmc.defaults``.
@@ -11,12 +12,12 @@ from __future__ import annotations
 
 import argparse
 
-from .mixture import PHI_MAX
+from .mixture import DIMENSIONS, PHI_LIMITS, PHI_MAX
 
 __all__ = ["MIXTURE_FLAGS", "MIXTURE_TITLE", "floats", "add_mixture_args", "mixture_kwargs"]
 
 #: The argparse destinations of the mixture flags.
-MIXTURE_FLAGS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha")
+MIXTURE_FLAGS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "dimension")
 #: Title of the group of the flags in ``--help``.
 MIXTURE_TITLE = "mixture (binary shorthand, or --masses/--diameters/--fractions for any s)"
 _SHORTHAND = ("mass_ratio", "size_ratio", "x1")
@@ -59,8 +60,12 @@ def add_mixture_args(parser, defaults: dict | None = None, *, title: str = MIXTU
     g.add_argument("--masses", type=floats, default=None, help="comma-separated masses, e.g. 4,1,2")
     g.add_argument("--diameters", type=floats, default=None, help="comma-separated diameters")
     g.add_argument("--fractions", type=floats, default=None, help="comma-separated mole fractions (sum 1)")
-    g.add_argument("--phi", type=float, default=None, help=f"total solid fraction in [0, {PHI_MAX:g})" + tail("phi"))
+    g.add_argument("--phi", type=float, default=None,
+                   help=f"total solid fraction in [0, {PHI_MAX:g}) (disks: area fraction in [0, {PHI_LIMITS[2][0]:g}))"
+                   + tail("phi"))
     g.add_argument("--alpha", type=float, default=None, help="restitution coefficient in (0, 1]" + tail("alpha"))
+    g.add_argument("--dimension", type=int, default=None, choices=sorted(DIMENSIONS),
+                   help="3 (hard spheres, default) or 2 (hard disks)")
     return g
 
 
@@ -71,6 +76,8 @@ def mixture_kwargs(args, defaults: dict) -> dict:
     with them only the lists given are passed (the others default as in :class:`granvisc.Mixture`).
     """
     kw = {k: defaults[k] if getattr(args, k) is None else getattr(args, k) for k in ("phi", "alpha")}
+    if getattr(args, "dimension", None) is not None:
+        kw["dimension"] = args.dimension
     if any(getattr(args, k) is not None for k in _PER_SPECIES):
         if any(getattr(args, k) is not None for k in _SHORTHAND):
             raise ValueError("give either --mass-ratio/--size-ratio/--x1 or --masses/--diameters/--fractions, not both")

@@ -27,7 +27,7 @@ import numpy as np
 
 ContactModel = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
-__all__ = ["carnahan_starling", "boltzmann", "resolve", "evaluate", "MODELS"]
+__all__ = ["carnahan_starling", "jenkins_mancini", "boltzmann", "resolve", "evaluate", "MODELS", "MODEL_DIMENSIONS", "DEFAULT"]
 
 
 def carnahan_starling(phi, fractions, diameters):
@@ -75,6 +75,45 @@ def carnahan_starling(phi, fractions, diameters):
     return 1.0 / one + 1.5 * beta * r / one**2 + 0.5 * (beta * r) ** 2 / one**3
 
 
+def jenkins_mancini(phi, fractions, diameters):
+    """Contact values of a hard-disk mixture (d = 2): Jenkins & Mancini, J. Appl. Mech. 54, 27 (1987).
+
+    .. math::
+        \\chi_{ij} = \\frac{1}{1-\\phi}
+        + \\frac{9}{16}\\frac{\\phi}{(1-\\phi)^2}\\frac{\\sigma_i\\sigma_j M_1}{\\sigma_{ij}M_2},
+        \\qquad M_n = \\sum_k x_k\\sigma_k^n,
+
+    the two-dimensional analogue of (51), with :math:`\\phi = (\\pi/4)\\sum_k n_k\\sigma_k^2`
+    the area fraction.  For one species it is Henderson's
+    :math:`\\chi = (1-7\\phi/16)/(1-\\phi)^2` (Mol. Phys. 30, 971 (1975)), which reproduces the
+    hard-disk equation of state to about 1 % up to :math:`\\phi \\approx 0.65`.
+
+    Parameters
+    ----------
+    phi : array_like, shape (...)
+        Total area fraction [-].
+    fractions : array_like, shape (..., s)
+        Mole fractions [-].
+    diameters : array_like, shape (..., s)
+        Diameters [any length unit].
+
+    Returns
+    -------
+    ndarray, shape (..., s, s)
+        :math:`\\chi_{ij}` [-].
+    """
+    phi = np.asarray(phi, dtype=float)
+    x = np.asarray(fractions, dtype=float)
+    d = np.asarray(diameters, dtype=float)
+    m1 = np.sum(x * d, axis=-1)
+    m2 = np.sum(x * d**2, axis=-1)
+    di = d[..., :, None]
+    dj = d[..., None, :]
+    r = di * dj / (0.5 * (di + dj)) * (m1 / m2)[..., None, None]
+    one = (1.0 - phi)[..., None, None]
+    return 1.0 / one + 9.0 / 16.0 * phi[..., None, None] * r / one**2
+
+
 def boltzmann(phi, fractions, diameters):
     """:math:`\\chi_{ij} = 1`: no excluded-volume enhancement of the collision rate.
 
@@ -92,27 +131,48 @@ def boltzmann(phi, fractions, diameters):
 #: ``"boltzmann"`` (:func:`boltzmann`).
 MODELS: dict[str, ContactModel] = {
     "carnahan-starling": carnahan_starling,
+    "jenkins-mancini": jenkins_mancini,
     "boltzmann": boltzmann,
 }
+#: The dimensions each named model is written for (a callable of the user's is taken as it is).
+MODEL_DIMENSIONS: dict[str, tuple] = {
+    "carnahan-starling": (3,),
+    "jenkins-mancini": (2,),
+    "boltzmann": (2, 3),
+}
+#: The default model of each dimension: Carnahan-Starling (51) for spheres, Jenkins-Mancini for disks.
+DEFAULT = {3: "carnahan-starling", 2: "jenkins-mancini"}
 
 
-def resolve(contact) -> ContactModel:
-    """Turn a ``contact=`` argument (a name in :data:`MODELS` or a callable) into a model."""
+def resolve(contact, dimension: int = 3) -> ContactModel:
+    """Turn a ``contact=`` argument (a name in :data:`MODELS` or a callable) into a model.
+
+    ``None`` is the default model of the ``dimension`` (:data:`DEFAULT`); a named model
+    written for another dimension (:data:`MODEL_DIMENSIONS`) is refused.
+    """
     if contact is None:
-        return carnahan_starling
+        return MODELS[DEFAULT[dimension]]
     if isinstance(contact, str):
         try:
-            return MODELS[contact]
+            model = MODELS[contact]
         except KeyError:
             raise ValueError(
                 f"contact must be one of {sorted(MODELS)} or a callable "
                 f"(phi, fractions, diameters) -> chi; got {contact!r}"
             ) from None
-    if callable(contact):
-        return contact
-    raise ValueError(
-        f"contact must be one of {sorted(MODELS)} or a callable; got {type(contact).__name__}"
-    )
+    elif callable(contact):
+        model = contact
+    else:
+        raise ValueError(
+            f"contact must be one of {sorted(MODELS)} or a callable; got {type(contact).__name__}"
+        )
+    for name, known in MODELS.items():
+        if model is known and dimension not in MODEL_DIMENSIONS[name]:
+            fits = sorted(n for n, dims in MODEL_DIMENSIONS.items() if dimension in dims)
+            raise ValueError(
+                f"contact={name!r} is written for dimension {MODEL_DIMENSIONS[name][0]}; "
+                f"for dimension {dimension} use one of {fits} or a callable")
+    return model
 
 
 def evaluate(model: ContactModel, phi, fractions, diameters) -> np.ndarray:

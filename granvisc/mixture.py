@@ -28,15 +28,28 @@ import numpy as np
 from . import contact as _contact
 from . import defaults as _defaults
 
-__all__ = ["Mixture", "GranviscWarning", "PHI_MAX", "PHI_WARN"]
+__all__ = ["Mixture", "GranviscWarning", "PHI_MAX", "PHI_WARN", "DIMENSIONS", "PHI_LIMITS", "unit_ball_volume"]
 
-#: Solid fraction at and above which the input is refused.  The hard-sphere
-#: fluid branch ends near freezing (0.494) and random close packing (0.64);
-#: Enskog theory has no meaning beyond.
-PHI_MAX = 0.6
-#: Solid fraction above which a warning is issued (outside the fluid range
-#: where Enskog theory has been tested against simulations).
-PHI_WARN = 0.5
+#: The dimensions the library knows: hard disks (2) and hard spheres (3, the seed paper's).
+DIMENSIONS = (2, 3)
+#: Solid fraction at and above which the input is refused, and above which a warning is issued
+#: (outside the fluid range where Enskog theory has been tested against simulations), by dimension.
+#: Spheres: the fluid branch ends near freezing (0.494) and random close packing (0.64).  Disks:
+#: the fluid branch ends near 0.70 (the liquid-hexatic transition), random close packing near 0.82.
+PHI_LIMITS = {3: (0.6, 0.5), 2: (0.8, 0.65)}
+#: The 3-d limits (the seed paper's case), kept as names of their own.
+PHI_MAX, PHI_WARN = PHI_LIMITS[3]
+
+
+def unit_ball_volume(dimension: int) -> float:
+    """Volume :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]` of a ball of unit diameter: :math:`\\pi/6` (d = 3), :math:`\\pi/4` (d = 2)."""
+    return {3: np.pi / 6.0, 2: np.pi / 4.0}[dimension]
+
+
+def _check_dimension(dimension) -> int:
+    if isinstance(dimension, bool) or not isinstance(dimension, numbers.Integral) or int(dimension) not in DIMENSIONS:
+        raise ValueError(f"dimension must be 2 (hard disks) or 3 (hard spheres); got {dimension!r}")
+    return int(dimension)
 #: Tolerance on the sum of the mole fractions.
 FRACTION_SUM_TOL = 1e-9
 
@@ -115,7 +128,9 @@ class Mixture:
     ----------
     phi : array_like
         Total solid fraction :math:`\\phi = \\sum_i (\\pi/6) n_i\\sigma_i^3` [-],
-        in [0, 0.6); a :class:`GranviscWarning` above 0.5.
+        in [0, 0.6); a :class:`GranviscWarning` above 0.5.  For disks (``dimension=2``)
+        the area fraction :math:`\\phi = \\sum_i (\\pi/4) n_i\\sigma_i^2`, in [0, 0.8);
+        a warning above 0.65.
     alpha : array_like, optional
         One coefficient of normal restitution for every pair, in (0, 1] [-].
     alpha_ij : array_like, shape (..., s, s), optional
@@ -138,6 +153,10 @@ class Mixture:
         Pair correlation at contact: ``"carnahan-starling"`` (eq. (51), the
         default), ``"boltzmann"`` (:math:`\\chi=1`), or a callable
         ``(phi, fractions, diameters) -> chi`` (see :mod:`granvisc.contact`).
+    dimension : {3, 2}, optional
+        3 (hard spheres, the seed paper's case, default) or 2 (hard disks).  It sets
+        the meaning of ``phi``, the default contact model, the collision geometry and
+        the reduced units (:math:`\\nu = \\sqrt\\pi\\,n\\sigma_{12}^{d-1}v_0`).
     reference : tuple of two ints, optional
         The species pair (a, b) whose :math:`\\sigma_{ab}` and
         :math:`v_0=\\sqrt{2T(1/m_a+1/m_b)}` set the reduced units (60)-(61).
@@ -159,7 +178,7 @@ class Mixture:
     go stale.  :meth:`replace` returns a new, validated mixture with some parameters changed.
     """
 
-    __slots__ = ("phi", "masses", "diameters", "fractions", "alpha_ij", "contact_model", "reference", "_chi")
+    __slots__ = ("phi", "masses", "diameters", "fractions", "alpha_ij", "contact_model", "reference", "dimension", "_chi")
 
     def __init__(
         self,
@@ -175,7 +194,10 @@ class Mixture:
         fractions=None,
         contact=None,
         reference=None,
+        dimension=3,
     ):
+        dimension = _check_dimension(dimension)
+        phi_max, phi_warn = PHI_LIMITS[dimension]
         shorthand = any(v is not None for v in (mass_ratio, size_ratio, x1))
         explicit = any(v is not None for v in (masses, diameters, fractions))
         if shorthand and explicit:
@@ -213,12 +235,13 @@ class Mixture:
         s = m.shape[-1]
 
         phi_a = _as_float_array(phi, "phi")
-        if np.any(phi_a < 0) or np.any(phi_a >= PHI_MAX):
-            bad = phi_a[(phi_a < 0) | (phi_a >= PHI_MAX)].flat[0]
-            raise ValueError(f"phi must lie in [0, {PHI_MAX:g}); got {float(bad)!r}")
-        if np.any(phi_a > PHI_WARN):
+        if np.any(phi_a < 0) or np.any(phi_a >= phi_max):
+            bad = phi_a[(phi_a < 0) | (phi_a >= phi_max)].flat[0]
+            what = "" if dimension == 3 else " (area fraction of disks)"
+            raise ValueError(f"phi{what} must lie in [0, {phi_max:g}); got {float(bad)!r}")
+        if np.any(phi_a > phi_warn):
             warnings.warn(
-                f"phi > {PHI_WARN:g} is outside the fluid range in which Enskog theory has been "
+                f"phi > {phi_warn:g} is outside the fluid range in which Enskog theory has been "
                 "tested against simulations; results there are extrapolations",
                 GranviscWarning,
                 stacklevel=2,
@@ -249,7 +272,7 @@ class Mixture:
         if len(reference) != 2 or not all(0 <= r < s for r in reference):
             raise ValueError(f"reference must be two species indices in [0, {s - 1}]; got {reference!r}")
 
-        model = _contact.resolve(contact)
+        model = _contact.resolve(contact, dimension)
         set_ = object.__setattr__
         # broadcast_to gives read-only views of arrays owned by this mixture (copies of the input)
         set_(self, "phi", np.broadcast_to(phi_a, batch))
@@ -259,6 +282,7 @@ class Mixture:
         set_(self, "alpha_ij", np.broadcast_to(aij, batch + (s, s)))
         set_(self, "contact_model", model)
         set_(self, "reference", reference)
+        set_(self, "dimension", dimension)
         set_(self, "_chi", None)
 
     # ---------------------------------------------------------- immutability
@@ -282,14 +306,17 @@ class Mixture:
         """A new mixture with ``changes`` applied (validated like the constructor).
 
         Keywords: ``phi``, ``alpha`` or ``alpha_ij``, ``masses``, ``diameters``,
-        ``fractions``, ``contact``, ``reference``.
+        ``fractions``, ``contact``, ``reference``, ``dimension``.
         """
-        allowed = {"phi", "alpha", "alpha_ij", "masses", "diameters", "fractions", "contact", "reference"}
+        allowed = {"phi", "alpha", "alpha_ij", "masses", "diameters", "fractions", "contact", "reference", "dimension"}
         bad = set(changes) - allowed
         if bad:
             raise ValueError(f"replace() takes {', '.join(sorted(allowed))}; got {', '.join(sorted(bad))}")
         kw = dict(phi=self.phi, masses=self.masses, diameters=self.diameters, fractions=self.fractions,
-                  alpha_ij=self.alpha_ij, contact=self.contact_model, reference=self.reference)
+                  alpha_ij=self.alpha_ij, contact=self.contact_model, reference=self.reference,
+                  dimension=self.dimension)
+        if "dimension" in changes and "contact" not in changes and self.contact_model in _contact.MODELS.values():
+            kw["contact"] = None  # a named model belongs to its dimension: take the new dimension's default
         if "alpha" in changes:
             kw.pop("alpha_ij")
         kw.update(changes)
@@ -314,8 +341,9 @@ class Mixture:
     # ------------------------------------------------------- derived numbers
     @property
     def number_density(self) -> np.ndarray:
-        """Total number density :math:`n = \\phi/[(\\pi/6)\\sum_i x_i\\sigma_i^3]` [1/length^3], shape (...)."""
-        return self.phi / (np.pi / 6.0 * np.sum(self.fractions * self.diameters**3, axis=-1))
+        """Total number density :math:`n = \\phi/[v_d\\sum_i x_i\\sigma_i^d]` [1/length^d], shape (...); :math:`v_3 = \\pi/6`, :math:`v_2 = \\pi/4`."""
+        d = self.dimension
+        return self.phi / (unit_ball_volume(d) * np.sum(self.fractions * self.diameters**d, axis=-1))
 
     @property
     def partial_densities(self) -> np.ndarray:
@@ -349,9 +377,9 @@ class Mixture:
         return np.sqrt(2.0 * T * (1.0 / self.masses[..., a] + 1.0 / self.masses[..., b]))
 
     def nu(self, T=1.0) -> np.ndarray:
-        """Effective collision frequency :math:`\\nu = \\sqrt\\pi\\, n\\sigma_{ab}^2 v_0` (eq. (61)), shape (...)."""
+        """Effective collision frequency :math:`\\nu = \\sqrt\\pi\\, n\\sigma_{ab}^{d-1} v_0` (eq. (61); d = 3: :math:`\\sigma_{ab}^2`), shape (...)."""
         a, b = self.reference
-        return np.sqrt(np.pi) * self.number_density * self.sigma_ij[..., a, b] ** 2 * self.v0(T)
+        return np.sqrt(np.pi) * self.number_density * self.sigma_ij[..., a, b] ** (self.dimension - 1) * self.v0(T)
 
     # ------------------------------------------------------------- utilities
     def __getitem__(self, index) -> "Mixture":
@@ -369,6 +397,7 @@ class Mixture:
             alpha_ij=self.alpha_ij[idx_p],
             contact=self.contact_model,
             reference=self.reference,
+            dimension=self.dimension,
         )
 
     def permuted(self, order) -> "Mixture":
@@ -389,14 +418,16 @@ class Mixture:
             alpha_ij=self.alpha_ij[..., order, :][..., :, order],
             contact=self.contact_model,
             reference=(inv[self.reference[0]], inv[self.reference[1]]),
+            dimension=self.dimension,
         )
 
     def __repr__(self) -> str:
+        dim = "" if self.dimension == 3 else f", dimension={self.dimension}"
         if self.size == 1:
             f = lambda a: np.array2string(np.asarray(a).reshape(-1), precision=6, separator=", ")  # noqa: E731
             return (
                 f"Mixture(s={self.s}, masses={f(self.masses)}, diameters={f(self.diameters)}, "
                 f"fractions={f(self.fractions)}, phi={float(self.phi.reshape(-1)[0]):g}, "
-                f"alpha_ij={f(self.alpha_ij)})"
+                f"alpha_ij={f(self.alpha_ij)}{dim})"
             )
-        return f"Mixture(s={self.s}, shape={self.shape})"
+        return f"Mixture(s={self.s}, shape={self.shape}{dim})"

@@ -58,6 +58,7 @@ from ._sonine_state import (KMAX, SonineState, _density, _flat, _nu_ref, _order_
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
 from ._sonine_state import QMAX, _kstate_eval, _kstate_root, homogeneous_result  # noqa: F401
 from .mixture import Mixture
+from . import viscosity as _viscosity
 from .viscosity import SONINE_RTOL, THERMOSTATS, Result, check_sonine, homogeneous_state, shear_viscosity
 
 __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
@@ -265,6 +266,7 @@ class _System:
 
 
 def _inputs(mixture, thermostat, K, st):
+    _viscosity._require_kernel_dimension(mixture)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     gamma = np.reshape(st.gamma, (P, s)).astype(float)

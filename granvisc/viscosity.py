@@ -203,6 +203,16 @@ def _check_state_mixture(state: Result, mix: Mixture) -> None:
                              "homogeneous_state(mixture) for this mixture")
 
 
+#: Dimensions whose generated collision integrals the kernel is wired to.
+KERNEL_DIMENSIONS = (3,)
+
+
+def _require_kernel_dimension(mix: Mixture) -> None:
+    if mix.dimension not in KERNEL_DIMENSIONS:
+        raise NotImplementedError(f"the theory for dimension={mix.dimension} is not available in this version "
+                                  f"(dimension must be one of {KERNEL_DIMENSIONS})")
+
+
 def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=None):
     if not isinstance(mix, Mixture):
         raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mix).__name__}")
@@ -211,6 +221,7 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
     cumulants = strict_bool(cumulants, "cumulants", strings=False)
     if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
         raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
+    _require_kernel_dimension(mix)
     kappa_val = THERMOSTATS[thermostat]
     N, s = mix.size, mix.s
     m, x, d, chi, alpha, phi = _flatten(mix)

@@ -94,18 +94,28 @@ def _rows(name, points, table, keys):
     return cols
 
 
+def _burn_in(text: str):
+    """``--burn-in``: a number of collision times, or ``auto``."""
+    return text if text == "auto" else float(text)
+
+
+def _fmt(value) -> str:
+    return value if isinstance(value, str) else f"{value:g}"
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--figures", nargs="+", default=[f for f, s in bookdata.FIGURES.items() if s["points"]],
                    choices=sorted(bookdata.FIGURES), help="figures to (re)compute (default: all with ESMC points)")
-    p.add_argument("--particles", type=int, default=20_000, help="N = N1 + N2 per replica (default 20000; paper 1e5)")
-    p.add_argument("--replicas", type=int, default=8, help="independent replicas per point (default 8; paper 10)")
-    p.add_argument("--duration", type=float, default=65.0, help="run length in collision times nu*t (default 65)")
-    p.add_argument("--burn-in", type=float, default=5.0, help="left out of the averages, nu*t (default 5)")
+    p.add_argument("--particles", type=int, default=10_000, help="N = N1 + N2 per replica (default 10000; paper 1e5)")
+    p.add_argument("--replicas", type=int, default=160, help="independent replicas per point (default 160; paper 10)")
+    p.add_argument("--duration", type=float, default=40.0, help="run length in collision times nu*t (default 40)")
+    p.add_argument("--burn-in", type=_burn_in, default="auto",
+                   help="left out of the averages, nu*t, or auto (default auto: 5 relaxation times of the slowest species)")
     p.add_argument("--h", type=float, default=3e-3, help="time step nu*dt (default 3e-3; the paper's 3e-3 "
                    "lambda_11/V_01(0) is h = 1.7e-3 for one species, 5.4e-3 at Fig. 5's point)")
     p.add_argument("--seed", type=int, default=2003, help="sweep seed (default 2003); point seeds derive from it")
-    p.add_argument("--replicas-per-task", type=int, default=4, help="replicas per task (default 4)")
+    p.add_argument("--replicas-per-task", type=int, default=20, help="replicas per task (default 20)")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", default=None, help="Dask scheduler tcp://HOST:PORT")
     p.add_argument("--dask-local", type=int, default=None, help="start a Dask LocalCluster of N workers")
@@ -150,7 +160,7 @@ def main(argv=None) -> int:
             f"particles: {args.particles}",
             f"replicas: {args.replicas}",
             f"duration: {args.duration:g} (nu t, run length)",
-            f"burn_in: {args.burn_in:g} (nu t)",
+            f"burn_in: {_fmt(args.burn_in)} (nu t)",
             f"h: {args.h:g} (nu dt)",
             f"shear: a*(0) = {', '.join(map(str, SHEAR_DILUTE))} for phi < {PHI_DENSE:g}, "
             f"{', '.join(map(str, SHEAR_DENSE))} from there on (half of the replicas each)",
@@ -159,7 +169,7 @@ def main(argv=None) -> int:
             f"seed: {args.seed} (sweep seed; each point's seed is in the seed column)",
             f"eta_rel_err: max {max(errs):.4f}, median {sorted(errs)[len(errs) // 2]:.4f}",
             f"command: python book/scripts/esmc_sweeps.py --particles {args.particles} --replicas {args.replicas} "
-            f"--duration {args.duration:g} --burn-in {args.burn_in:g} --h {args.h:g} --seed {args.seed}",
+            f"--duration {args.duration:g} --burn-in {_fmt(args.burn_in)} --h {args.h:g} --seed {args.seed}",
             f"date: {date}",
             f"wall_s: {sum(cols['wall_seconds']):.1f} (this figure's points, summed over tasks); sweep {wall:.1f} "
             f"({stats.backend}, {stats.computed} blocks computed, {stats.reused} reused)",
