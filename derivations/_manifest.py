@@ -18,6 +18,7 @@ OUT_DIR = ROOT / "granvisc" / "_generated"
 #: derivation sources whose content determines the generated code (one list for every generated module)
 SOURCES = (
     "symbols.py",
+    "dimension.py",
     "angular.py",
     "gaussian.py",
     "collision.py",
@@ -40,6 +41,12 @@ TARGETS = (
     "fast_mp.py",
     "monodisperse.py",
     "monodisperse_mp.py",
+    "pairs_d2.py",
+    "pairs_d2_mp.py",
+    "fast_d2.py",
+    "fast_d2_mp.py",
+    "monodisperse_d2.py",
+    "monodisperse_d2_mp.py",
     "sonine.py",
     "sonine_mp.py",
     "sonine_enskog.py",

@@ -19,6 +19,11 @@ Setting :math:`k=\\sum_k t_k w_k` and reading off the coefficient of
 :math:`u^n\\prod(\\hat\\sigma\\cdot w_k)^{r_k}` (divided by the multinomial
 coefficient).  This is how (C5) and the angular parts of (C7)-(C8), the cooling
 rates and the fourth moments are obtained; nothing is looked up.
+
+In d dimensions the same generating integral has the closed form of
+:func:`derivations.dimension.hemisphere_generating` (it equals :func:`generating_integral`
+at d = 3, term by term: ``tests/test_derivations_d.py``); :class:`HemisphereIntegrator`
+takes either.
 """
 
 from functools import lru_cache
@@ -71,12 +76,17 @@ class HemisphereIntegrator:
     ring_gens : dict
         The ring elements of the enclosing polynomial ring: ``u``, the
         projection symbols ``s`` (list), the formal parameters ``t`` (list,
-        same length), ``gai`` (1/|g|) and the vectors: ``g`` (3 components)
-        and ``w`` (list of 3-component vectors, same length as ``s``).
+        same length), ``gai`` (1/|g|) and the vectors: ``g`` (d components)
+        and ``w`` (list of d-component vectors, same length as ``s``).
+    generating : callable, optional
+        (n, R) -> :math:`H_{n,R}` in ``KPAR``, ``KPERP2``; default the 3-d
+        :func:`generating_integral`; in d dimensions
+        ``lambda n, R: derivations.dimension.hemisphere_generating(n, R, d)``.
     """
 
-    def __init__(self, ring, u, s, t, gai, g, w, const):
+    def __init__(self, ring, u, s, t, gai, g, w, const, generating=None):
         self.ring = ring
+        self.generating = generating_integral if generating is None else generating
         self.const = const
         self.u = u
         self.s = list(s)
@@ -103,7 +113,7 @@ class HemisphereIntegrator:
         key = (n, r)
         if key not in self._cache:
             R = sum(r)
-            H = generating_integral(n, R)
+            H = self.generating(n, R)
             poly = sp.Poly(H, KPAR, KPERP2)
             acc = self.ring.zero
             for (ep, eq), coeff in poly.terms():

@@ -175,6 +175,13 @@ def modules() -> list:
         Module("fast", "Combined pair functions used by the kernel (same integrals, shared subexpressions).",
                K.fast_functions),
         Module("monodisperse", "Closed forms for one species (reduced units (60)-(61)).", K.monodisperse_functions),
+        # hard disks (d = 2): the same derivations at d = 2, same function names and outputs
+        Module("pairs_d2", "Pair collision integrals of hard disks (d = 2): homogeneous state and shear viscosity.",
+               lambda: K.pair_functions(2)),
+        Module("fast_d2", "Combined pair functions of hard disks (d = 2) used by the kernel.",
+               lambda: K.fast_functions(2)),
+        Module("monodisperse_d2", "Closed forms for one species of hard disks (d = 2).",
+               lambda: K.monodisperse_functions(2)),
         Module("sonine", S.MODULE_DOC, S.sonine_functions, "numpy", S.sonine_constants),
         Module("sonine_enskog", S.ENSKOG_DOC, S.enskog_functions, "numpy", S.enskog_constants),
     ]

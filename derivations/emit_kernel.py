@@ -45,6 +45,24 @@ NAMES = {
 }
 
 
+def _dimension_note(d, fns, monodisperse=False):
+    """Append to each docstring what changes in d != 3 (d = 3: nothing, the text stays as it was)."""
+    if d == 3:
+        return fns
+    if monodisperse:
+        note = (f"Dimension d = {d} (hard disks for d = 2): phi is the area fraction, n sigma^d = phi/v_d\n"
+                f"    (4 phi/pi for disks), nu = sqrt(pi) n sigma^(d-1) v0 with v0 = sqrt(4T/m); derived with\n"
+                f"    derivations.monodisperse at d = {d}.")
+    else:
+        note = (f"Dimension d = {d} (hard disks for d = 2): collision frequencies per n_j sigma_ij^(d-1) chi_ij,\n"
+                f"    collisional transfer per sigma_ij^d (the bulk term per sigma_ij^(d+1)); derived with\n"
+                f"    derivations.collision.engine({d}).")
+    for f in fns:
+        head, sep, rest = f.doc.partition("\n")
+        f.doc = head + f"\n\n    {note}" + (sep + rest if rest else "")
+    return fns
+
+
 def _named(fns):
     """The functions with their output names (:data:`NAMES`) set."""
     for f in fns:
@@ -160,58 +178,58 @@ def _nonzero_check(name, coeffs, which):
             raise AssertionError(f"{name}: expected cumulant coefficient {k} to vanish, got {coeffs[k]}")
 
 
-def pair_functions():
-    lam = V.lambda_pair()
+def pair_functions(d=3):
+    lam = V.lambda_pair(d)
     _nonzero_check("lambda_pair", lam, (1, 2))  # (C6): no c_i appears
-    pres = V.pressure_pair()
+    pres = V.pressure_pair(d)
     _nonzero_check("pressure_pair", pres, (1, 2))  # (36): second moments only
-    ec = V.collisional_viscosity_pair()
+    ec = V.collisional_viscosity_pair(d)
     for key in ("eta_i", "eta_j"):
         _nonzero_check(f"collisional_viscosity_pair[{key}]", ec[key], (1, 2))
     triple = "(value at c = 0, coefficient of c_i, coefficient of c_j)"
-    return _named([
+    return _dimension_note(d, _named([
         Function(
             "cooling_rate_pair",
             PAIR_ARGS,
-            H.cooling_rate_pair(),
-            f"Pair term of the partial cooling rate zeta_i per n_j sigma_ij^2 chi_ij.\n\n"
-            f"    zeta_i = sum_j n_j sigma_ij^2 chi_ij [z0 + z_i c_i + z_j c_j]; from (35), derived in\n"
+            H.cooling_rate_pair(d),
+            f"Pair term of the partial cooling rate zeta_i per n_j sigma_ij^{d - 1} chi_ij.\n\n"
+            f"    zeta_i = sum_j n_j sigma_ij^{d - 1} chi_ij [z0 + z_i c_i + z_j c_j]; from (35), derived in\n"
             f"    derivations.homogeneous.cooling_rate_pair.\n{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
         ),
         Function(
             "cumulant_equation_pair",
             PAIR_ARGS,
-            H.cumulant_equation_pair(),
-            f"Pair term of the cumulant equation of species i per n_j sigma_ij^2 chi_ij.\n\n"
-            f"    0 = sum_j n_j sigma_ij^2 chi_ij [e0 + e_i c_i + e_j c_j]; the fourth moment of (35),\n"
+            H.cumulant_equation_pair(d),
+            f"Pair term of the cumulant equation of species i per n_j sigma_ij^{d - 1} chi_ij.\n\n"
+            f"    0 = sum_j n_j sigma_ij^{d - 1} chi_ij [e0 + e_i c_i + e_j c_j]; the fourth moment of (35),\n"
             f"    linearised (derivations.homogeneous.cumulant_equation_pair).\n{PAIR_ARG_DOC}\n\n"
             f"    Returns\n    -------\n    {triple}",
         ),
         Function(
             "tau_first_slot_pair",
             PAIR_ARGS,
-            V.tau_first_slot_pair(),
-            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[h_i, f_j] per n_j sigma_ij^2 chi_ij (part of tau_ii, (47), (C7)).\n"
+            V.tau_first_slot_pair(d),
+            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[h_i, f_j] per n_j sigma_ij^{d - 1} chi_ij (part of tau_ii, (47), (C7)).\n"
             f"{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
         ),
         Function(
             "tau_second_slot_pair",
             PAIR_ARGS,
-            V.tau_second_slot_pair(),
-            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[f_i, h_j] per n_j sigma_ij^2 chi_ij (tau_ij (48), (C8); for\n"
+            V.tau_second_slot_pair(d),
+            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[f_i, h_j] per n_j sigma_ij^{d - 1} chi_ij (tau_ij (48), (C8); for\n"
             f"    j = i the rest of the self part of tau_ii).\n{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
         ),
         Function(
             "lambda_pair",
             PAIR_ARGS,
             (lam[0],),
-            f"T_i * Lambda~_ij per n_j sigma_ij^3 chi_ij ((49), (C6)); independent of the cumulants.\n{PAIR_ARG_DOC}",
+            f"T_i * Lambda~_ij per n_j sigma_ij^{d} chi_ij ((49), (C6)); independent of the cumulants.\n{PAIR_ARG_DOC}",
         ),
         Function(
             "pressure_pair",
             PAIR_ARGS,
             (pres[0],),
-            f"Collisional pressure of the pair per m_i mu_ji (1+alpha_ij) chi_ij sigma_ij^3 n_i n_j ((22), (36)).\n"
+            f"Collisional pressure of the pair per m_i mu_ji (1+alpha_ij) chi_ij sigma_ij^{d} n_i n_j ((22), (36)).\n"
             f"{PAIR_ARG_DOC}",
         ),
         Function(
@@ -221,10 +239,10 @@ def pair_functions():
             f"Pair terms of eta^c from (22) to first order in the shear rate ((42), (50)).\n{PAIR_ARG_DOC}\n\n"
             f"    Returns\n    -------\n"
             f"    (k_i, k_j, bulk0, bulk_i, bulk_j):\n"
-            f"    eta^c = sum_ij chi_ij sigma_ij^3 (1+alpha_ij) [n_j k_i eta^k_i + n_i k_j eta^k_j\n"
+            f"    eta^c = sum_ij chi_ij sigma_ij^{d} (1+alpha_ij) [n_j k_i eta^k_i + n_i k_j eta^k_j\n"
             f"            + m_i mu_ji sigma_ij n_i n_j (bulk0 + bulk_i c_i + bulk_j c_j)]",
         ),
-    ])
+    ]))
 
 
 SELF_ARGS = ((b1, "b"), (alpha, "alpha"))
@@ -242,20 +260,20 @@ def _self(expr):
     return sp.factor(sp.sympify(expr).xreplace({b2: b1, mu: sp.Rational(1, 2)}))
 
 
-def fast_functions():
+def fast_functions(d=3):
     """Combined pair functions for the kernel: one call per pair, shared subexpressions.
 
     Each is the concatenation of the individual pair terms of :func:`pair_functions`
     (same derivations); the ``*_self`` forms are the same at b_j = b_i, mu_ji = 1/2
     with the c_i and c_j coefficients added (for self collisions c_j = c_i).
     """
-    z = H.cooling_rate_pair()
-    e = H.cumulant_equation_pair()
-    ta = V.tau_first_slot_pair()
-    tb = V.tau_second_slot_pair()
-    lam = V.lambda_pair()[0]
-    pres = V.pressure_pair()[0]
-    ec = V.collisional_viscosity_pair()
+    z = H.cooling_rate_pair(d)
+    e = H.cumulant_equation_pair(d)
+    ta = V.tau_first_slot_pair(d)
+    tb = V.tau_second_slot_pair(d)
+    lam = V.lambda_pair(d)[0]
+    pres = V.pressure_pair(d)[0]
+    ec = V.collisional_viscosity_pair(d)
     ki, kj = ec["eta_i"][0], ec["eta_j"][0]
     k0, kci, kcj = ec["bulk"]
     for name, coeffs, zero in (("tau_first_slot", ta, 1), ("tau_second_slot", tb, 2)):
@@ -309,23 +327,23 @@ def fast_functions():
                              "\n    D : float\n        mu_ij b_j - mu_ji b_i, computed by the caller from T_i - T_j (zero at equal"
                              "\n        temperatures); the c = 0 terms are written in D and delta = 1 - alpha (stable near"
                              "\n        the elastic limit).")
-    return _named(out)
+    return _dimension_note(d, _named(out))
 
 
-def monodisperse_functions():
-    eta, eta_k, eta_c, p = Mo.reduced_viscosity()
+def monodisperse_functions(d=3):
+    eta, eta_k, eta_c, p = Mo.reduced_viscosity(d)
     args_v = ((Mo.alpha, "alpha"), (Mo.phi, "phi"), (Mo.chi, "chi"), (Mo.kappa, "kappa"), (Mo.c, "c"))
-    return _named([
+    return _dimension_note(d, _named([
         Function(
             "cumulant",
             ((Mo.alpha, "alpha"),),
-            (Mo.cumulant(),),
+            (Mo.cumulant(d),),
             "One-species cumulant c(alpha), eq. (56) (derived: derivations.monodisperse.cumulant).",
         ),
         Function(
             "reduced_cooling_rate",
             ((Mo.alpha, "alpha"), (Mo.chi, "chi"), (Mo.c, "c")),
-            (Mo.reduced_cooling_rate(),),
+            (Mo.reduced_cooling_rate(d),),
             "One-species zeta* = zeta/nu, eq. (55) with chi, reduced by (61).",
         ),
         Function(
@@ -335,4 +353,4 @@ def monodisperse_functions():
             "One-species (eta*, eta_k*, eta_c*, p*), eqs. (57)-(59) and (36) in the units (60)-(61).\n\n"
             "    kappa = xi/zeta: 1 driven (Gaussian thermostat), 0 free cooling.",
         ),
-    ])
+    ]), monodisperse=True)

@@ -20,6 +20,12 @@ shift :math:`f_i(V_1+a\\sigma_{ij}\\hat\\sigma_y\\hat x)\\approx f_i+a\\sigma_{i
 of the zeroth-order product.  :func:`collisional_viscosity_pair` derives both;
 summed over pairs they give (50), and at zeroth order the trace of (22) gives the
 pressure (36).
+
+Dimension.  Every function takes ``d`` (default 3): the integrals are those of
+:func:`derivations.collision.engine` (d Cartesian components, d-dimensional hemisphere
+and Gaussians); the cores are per :math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}` (collision
+frequencies) or :math:`\\sigma_{ij}^d` (collisional transfer, :math:`\\sigma_{ij}^{d+1}` for
+the bulk term), and the pressure is 1/d of the trace.
 """
 
 from functools import lru_cache
@@ -27,66 +33,72 @@ from functools import lru_cache
 import sympy as sp
 
 from . import collision as C
-from . import gaussian as gs
-from .gaussian import V1, V2, sx, sy
 from .symbols import b1, b2, c1, c2, mu
 
 
 @lru_cache(maxsize=None)
-def tau_first_slot_pair():
+def tau_first_slot_pair(d=3):
     """:math:`-\\frac{1}{n_iT_i^2}\\int m_iV_xV_y J_{ij}[h_i, f_j^{(0)}]` per :math:`n_j\\sigma_{ij}^2\\chi_{ij}`.
 
     The part of :math:`\\tau_{ii}` from collisions with species *j* (for *j* = *i*
     half of the self-collision term).  (value, d/dc_i, d/dc_j).
     """
-    P = V1[0] * V1[1] * gs.sonine(c2, b2, V2)
-    core = C.weak_form(C.dpsi_xy(), P)
+    E = C.engine(d)
+    s = E.space
+    P = s.V1[0] * s.V1[1] * s.sonine(c2, b2, s.V2)
+    core = E.weak_form(E.dpsi_xy(), P)
     return C.scaled(core, -4 * b1**2)  # m_i^2/T_i^2 = 4 b_i^2
 
 
 @lru_cache(maxsize=None)
-def tau_second_slot_pair():
+def tau_second_slot_pair(d=3):
     """:math:`-\\frac{1}{n_iT_i^2}\\int m_iV_xV_y J_{ij}[f_i^{(0)}, h_j]` per :math:`n_j\\sigma_{ij}^2\\chi_{ij}`.
 
     This is :math:`\\tau_{ij}` (48) for *j* != *i*, and the other half of the
     self-collision part of :math:`\\tau_{ii}` for *j* = *i*.  (value, d/dc_i, d/dc_j).
     """
-    P = gs.sonine(c1, b1, V1) * V2[0] * V2[1]
-    core = C.weak_form(C.dpsi_xy(), P)
+    E = C.engine(d)
+    s = E.space
+    P = s.sonine(c1, b1, s.V1) * s.V2[0] * s.V2[1]
+    core = E.weak_form(E.dpsi_xy(), P)
     return C.scaled(core, -4 * b1**2 * mu / (1 - mu))  # m_i m_j/T_i^2 = 4 b_i^2 m_j/m_i
 
 
 @lru_cache(maxsize=None)
-def lambda_pair():
+def lambda_pair(d=3):
     """:math:`T_i\\tilde\\Lambda_{ij}` per :math:`n_j\\sigma_{ij}^3\\chi_{ij}`, from (C2).
 
     :math:`\\tilde\\Lambda_{ij} = -\\frac{m_i}{n_iT_i^2}\\chi_{ij}\\sigma_{ij}^3\\int dV_1dV_2\\int d\\hat\\sigma\\,
     \\Theta(\\hat\\sigma\\cdot g)(\\hat\\sigma\\cdot g)\\hat\\sigma_y f_i\\,\\partial_{V_{2x}}f_j\\,(V_{1x}'V_{1y}'-V_{1x}V_{1y})`;
     the cumulants are kept and drop out by themselves.  (value, d/dc_i, d/dc_j).
     """
-    P = gs.sonine(c1, b1, V1) * gs.sonine_gradient_x(c2, b2, V2)
-    core = C.weak_form(C.dpsi_xy(), P, extra=sy)
+    E = C.engine(d)
+    s = E.space
+    P = s.sonine(c1, b1, s.V1) * s.sonine_gradient_x(c2, b2, s.V2)
+    core = E.weak_form(E.dpsi_xy(), P, extra=s.sy)
     return C.scaled(core, -2 * b1)  # T_i m_i / T_i^2 = 2 b_i
 
 
 @lru_cache(maxsize=None)
-def contact_average_pair():
+def contact_average_pair(d=3):
     """:math:`A_{ij}/(n_in_j) = \\int\\Phi_i\\Phi_j\\,g` (C9), linearised in the cumulants. (value, d/dc_i, d/dc_j)."""
-    return C.scaled(C.average(gs.ga * gs.sonine_pair()), 1)
+    E = C.engine(d)
+    return C.scaled(E.average(E.space.ga * E.space.sonine_pair()), 1)
 
 
 @lru_cache(maxsize=None)
-def pressure_pair():
-    """Collisional pressure of the pair per unit :math:`m_i\\mu_{ji}(1+\\alpha_{ij})\\chi_{ij}\\sigma_{ij}^3n_in_j`.
+def pressure_pair(d=3):
+    """Collisional pressure of the pair per unit :math:`m_i\\mu_{ji}(1+\\alpha_{ij})\\chi_{ij}\\sigma_{ij}^dn_in_j`.
 
-    One third of the trace of (22) at zeroth order:
-    :math:`\\frac16\\int\\!\\!\\int\\Phi_i\\Phi_j\\int d\\hat\\sigma\\,\\Theta(\\hat\\sigma\\cdot g)(\\hat\\sigma\\cdot g)^2`.
+    1/d of the trace of (22) at zeroth order (one third in 3-d):
+    :math:`\\frac1{2d}\\int\\!\\!\\int\\Phi_i\\Phi_j\\int d\\hat\\sigma\\,\\Theta(\\hat\\sigma\\cdot g)(\\hat\\sigma\\cdot g)^2`.
     """
-    return C.scaled(C.collisional(C.SG**2, gs.sonine_pair()), sp.Rational(1, 6))
+    E = C.engine(d)
+    return C.scaled(E.collisional(E.SG**2, E.space.sonine_pair()), sp.Rational(1, 2 * d))
 
 
 @lru_cache(maxsize=None)
-def collisional_viscosity_pair():
+def collisional_viscosity_pair(d=3):
     """Pair term of :math:`\\eta^c` from (22) to first order in the shear rate.
 
     .. math::
@@ -106,10 +118,13 @@ def collisional_viscosity_pair():
         ``"bulk"``: the rest per :math:`m_i\\mu_{ji}\\chi\\sigma^4(1+\\alpha)n_in_j`;
         each a tuple (value, d/dc_i, d/dc_j).
     """
-    w = C.SG**2 * sx * sy
-    k1 = C.collisional(w, V1[0] * V1[1] * gs.sonine(c2, b2, V2))
-    k2 = C.collisional(w, gs.sonine(c1, b1, V1) * V2[0] * V2[1])
-    k3 = C.collisional(w * sy, gs.sonine_gradient_x(c1, b1, V1) * gs.sonine(c2, b2, V2))
+    E = C.engine(d)
+    s = E.space
+    V1, V2 = s.V1, s.V2
+    w = E.SG**2 * s.sx * s.sy
+    k1 = E.collisional(w, V1[0] * V1[1] * s.sonine(c2, b2, V2))
+    k2 = E.collisional(w, s.sonine(c1, b1, V1) * V2[0] * V2[1])
+    k3 = E.collisional(w * s.sy, s.sonine_gradient_x(c1, b1, V1) * s.sonine(c2, b2, V2))
     return {
         # (m_i mu_ji / 2) (m_i / T_i^2) = 2 b_i^2 mu_ji
         "eta_i": C.scaled(k1, 2 * b1**2 * mu),
