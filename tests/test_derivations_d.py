@@ -1,0 +1,502 @@
+"""The derivations in d dimensions (issue 12, part 1) and the generated hard-disk (d = 2) modules.
+
+* the d-dimensional building blocks of :mod:`derivations.dimension` against numerical
+  quadrature at d = 2, 3, 4, and their d = 3 values against the 3-d engine;
+* every d = 2 generated pair function against a Monte Carlo estimate of its defining
+  integral (written here from the definitions, with planar velocities and collision
+  directions, not from derivations/), and its cumulant coefficients exactly through the
+  d-dimensional Sonine operator;
+* the float modules against their 50-digit twins, the combined (fast) functions against
+  the pair functions, and the d = 2 modules' interface against the d = 3 one;
+* one species, dilute, first Sonine, free cooling: the d-dimensional closed forms of the
+  literature (a_2, zeta*, eta*), and for dense elastic disks Gass's Enskog viscosity and
+  the Henderson-type equation of state.
+"""
+
+import math
+
+import mpmath
+import numpy as np
+import pytest
+
+from granvisc._generated import fast as F3
+from granvisc._generated import fast_d2 as F
+from granvisc._generated import fast_d2_mp as Fm
+from granvisc._generated import monodisperse as M3
+from granvisc._generated import monodisperse_d2 as M
+from granvisc._generated import monodisperse_d2_mp as Mm
+from granvisc._generated import pairs as P3
+from granvisc._generated import pairs_d2 as P
+from granvisc._generated import pairs_d2_mp as Q
+
+D = 2  # the dimension of the generated modules under test
+
+
+# ------------------------------------------------------------------------------ quadrature helpers
+def _gl(n, a, b):
+    x, w = np.polynomial.legendre.leggauss(n)
+    return 0.5 * (b - a) * x + 0.5 * (b + a), 0.5 * (b - a) * w
+
+
+def _hemisphere_rule(d, n=24):
+    """Points sigma (rows) and weights of a product Gauss rule on the hemisphere sigma_1 > 0 of S^{d-1}.
+
+    Polar axis e_1 (= g-hat): d = 2 sigma = (cos t, sin t), t in (-pi/2, pi/2); d = 3 adds an azimuth;
+    d = 4 hyperspherical angles with the measure sin^2 t sin p.  The integrands are trigonometric
+    polynomials of low degree, for which 24 Gauss points per angle are exact to rounding.
+    """
+    if d == 2:
+        t, w = _gl(n, -np.pi / 2, np.pi / 2)
+        return np.stack([np.cos(t), np.sin(t)], 1), w
+    t, wt = _gl(n, 0, np.pi / 2)
+    if d == 3:
+        p, wp = _gl(n, 0, 2 * np.pi)
+        T, Pp = np.meshgrid(t, p, indexing="ij")
+        W = np.outer(wt * np.sin(t), wp)
+        s = np.stack([np.cos(T), np.sin(T) * np.cos(Pp), np.sin(T) * np.sin(Pp)], -1)
+        return s.reshape(-1, 3), W.ravel()
+    assert d == 4
+    p, wp = _gl(n, 0, np.pi)
+    r, wr = _gl(n, 0, 2 * np.pi)
+    T, Pp, Rr = np.meshgrid(t, p, r, indexing="ij")
+    W = (wt * np.sin(t) ** 2)[:, None, None] * (wp * np.sin(p))[None, :, None] * wr[None, None, :]
+    st, sp_ = np.sin(T), np.sin(Pp)
+    s = np.stack([np.cos(T), st * np.cos(Pp), st * sp_ * np.cos(Rr), st * sp_ * np.sin(Rr)], -1)
+    return s.reshape(-1, 4), W.ravel()
+
+
+def _sphere_rule(d, n=24):
+    """The whole sphere S^{d-1}: the hemisphere rule and its mirror image."""
+    s, w = _hemisphere_rule(d, n)
+    return np.concatenate([s, -s]), np.concatenate([w, w])
+
+
+# ------------------------------------------------------------------------------ building blocks
+@pytest.mark.sympy
+@pytest.mark.parametrize("d", [2, 3, 4])
+@pytest.mark.parametrize("n,R", [(0, 0), (1, 0), (4, 0), (0, 2), (1, 2), (2, 3), (3, 2), (1, 4), (4, 1)])
+def test_hemisphere_generating_against_quadrature(d, n, R):
+    """H_{n,R}(k) in d dimensions at a random vector k, against a product Gauss rule on the hemisphere."""
+    from derivations import dimension as Dm
+
+    rng = np.random.default_rng(1000 * d + 10 * n + R)
+    k = rng.normal(size=d)
+    s, w = _hemisphere_rule(d)
+    num = np.sum(w * s[:, 0] ** n * (s @ k) ** R)
+    H = float(Dm.hemisphere_generating(n, R, d).subs({Dm.KPAR: k[0], Dm.KPERP2: float(k @ k - k[0] ** 2)}))
+    # Gauss rules exact for these trigonometric polynomials: only rounding (1e-15) remains; 1e-12 leaves room
+    assert H == pytest.approx(num, rel=1e-12, abs=1e-13)
+    if R == 0:
+        assert float(Dm.hemisphere_scalar_moment(n, d)) == pytest.approx(num, rel=1e-12)
+
+
+@pytest.mark.sympy
+def test_hemisphere_closed_form_is_the_3d_engine():
+    """At d = 3 the closed form equals the SymPy-integrated generating integral exactly, and the symbolic-d
+    form reduces to the integer-d one at d = 2, 3, 4."""
+    import sympy as sp
+
+    from derivations import angular
+    from derivations import dimension as Dm
+
+    dd = sp.Symbol("d", positive=True)
+    for n in range(7):
+        for R in range(7):
+            assert sp.expand(Dm.hemisphere_generating(n, R, 3) - angular.generating_integral(n, R)) == 0
+    for n, R in [(0, 0), (1, 2), (2, 3), (3, 4)]:
+        sym = Dm.hemisphere_generating(n, R, dd)
+        for d in (2, 3, 4):
+            assert sp.simplify(sp.gammasimp(sym.subs(dd, d)) - Dm.hemisphere_generating(n, R, d)) == 0
+    assert Dm.hemisphere_scalar_moment(5, 3) == sp.Rational(2, 6) * sp.pi  # 2 pi / (n + 1)
+
+
+@pytest.mark.sympy
+@pytest.mark.parametrize("d", [2, 3, 4])
+def test_sphere_monomial_against_quadrature(d):
+    from derivations import dimension as Dm
+
+    s, w = _sphere_rule(d)
+    for ls in [(0,) * d, (2,) + (0,) * (d - 1), (2, 2) + (0,) * (d - 2), (4, 2) + (0,) * (d - 2), (2,) * d, (1,) + (0,) * (d - 1)]:
+        num = np.sum(w * np.prod(s ** np.array(ls), axis=1))
+        # exact Gauss rule for trigonometric polynomials: rounding only
+        assert float(Dm.sphere_monomial(ls)) == pytest.approx(num, rel=1e-12, abs=1e-13)
+    assert float(Dm.solid_angle(d)) == pytest.approx(np.sum(w), rel=1e-12)
+
+
+@pytest.mark.sympy
+@pytest.mark.parametrize("d", [2, 3, 4])
+def test_gaussian_moments_against_quadrature(d):
+    """y-moments, radial moments and isotropic Maxwellian moments (mpmath.quad at 30 digits)."""
+    from derivations import dimension as Dm
+
+    with mpmath.workdps(30):
+        B, lam, b = mpmath.mpf("0.7"), mpmath.mpf("1.9"), mpmath.mpf("1.3")
+        for k in range(4):
+            num = mpmath.quad(lambda y, k=k: y ** (2 * k) * mpmath.exp(-(y**2) / B), [-mpmath.inf, mpmath.inf])
+            assert float(Dm.gaussian_moment_1d(k, 0.7)) == pytest.approx(float(num), rel=1e-13)
+        for q in range(6):
+            num = mpmath.quad(lambda g, q=q: g**q * mpmath.exp(-lam * g**2), [0, mpmath.inf])
+            assert float(Dm.gaussian_radial(q, 1.9)) == pytest.approx(float(num), rel=1e-13)
+        omega = float(Dm.solid_angle(d))
+        for p in (0, 2, 4, 1):
+            # (b/pi)^{d/2} Omega_d int_0^inf V^{p+d-1} e^{-bV^2} dV
+            num = (b / mpmath.pi) ** (mpmath.mpf(d) / 2) * omega * mpmath.quad(
+                lambda v, p=p: v ** (p + d - 1) * mpmath.exp(-b * v * v), [0, mpmath.inf])
+            assert float(Dm.gaussian_isotropic_moment(p, 1.3, d)) == pytest.approx(float(num), rel=1e-13)
+    # the disk and sphere volumes of the contract, and N_d of the shear projection
+    assert float(Dm.ball_volume(2)) == pytest.approx(math.pi / 4, rel=1e-15)
+    assert float(Dm.ball_volume(3)) == pytest.approx(math.pi / 6, rel=1e-15)
+    assert [int(Dm.traceless_norm(k)) for k in (2, 3)] == [2, 5]
+
+
+@pytest.mark.sympy
+@pytest.mark.parametrize("d", [2, 3, 4])
+def test_sonine_fourth_moment(d):
+    """<V^4> of the d-dimensional first-Sonine distribution: d(d+2)/(4 b^2) (1 + c/2) (so c = 2 a_2)."""
+    import sympy as sp
+
+    from derivations import homogeneous as H
+    from derivations.symbols import b1, c1
+
+    got = H.fourth_moment_of_sonine(d)
+    assert sp.simplify(got - sp.Rational(d * (d + 2), 4) / b1**2 * (1 + c1 / 2)) == 0
+
+
+@pytest.mark.sympy
+def test_d3_engine_is_the_module_api():
+    """The 3-d names of derivations.gaussian / collision are the d = 3 engine (what the 3-d code was derived with)."""
+    from derivations import collision as C
+    from derivations import gaussian as gs
+
+    assert gs.R is gs.space(3).R and gs.V1 is gs.space(3).V1
+    assert C.engine(3).SG == C.SG
+    assert gs.space(2).R.ngens == gs.R.ngens - 2
+
+
+# ------------------------------------------------------------------------------ interface
+@pytest.mark.parametrize("pair", [(P, P3), (F, F3), (M, M3)])
+def test_d2_modules_have_the_3d_interface(pair):
+    """Same functions, argument lists and OUTPUTS as the 3-d modules (the kernel calls either the same way)."""
+    m2, m3 = pair
+    assert m2.__all__ == m3.__all__
+    assert m2.OUTPUTS == m3.OUTPUTS
+    for name in m3.__all__:
+        c2, c3 = getattr(m2, name).__code__, getattr(m3, name).__code__
+        assert c2.co_varnames[: c2.co_argcount] == c3.co_varnames[: c3.co_argcount], name
+
+
+# ------------------------------------------------------------------------------ Monte Carlo of the definitions
+N_SAMPLES = 4_000_000  # in chunks (as tests/test_quadrature.py); the standard errors are then 0.1-3 % of each integral (asserted in _check)
+CHUNK = 500_000
+PARAMS = [
+    (0.7, 1.9, 0.35, 0.8),
+    (1.3, 0.6, 0.65, 0.55),
+]
+
+
+def _sonine(b, V):
+    """Coefficient of c in the 2-d Sonine factor: (b^2 V^4 - (d+2) b V^2 + d(d+2)/4)/4 = (b^2V^4 - 4bV^2 + 2)/4."""
+    v2 = np.sum(V * V, axis=1)
+    return 0.25 * (b * b * v2 * v2 - 4 * b * v2 + 2.0)
+
+
+def _grad_weights(b, V, S):
+    """d/dV_x of the first-Sonine Phi over Phi (2-d): value and c-coefficient."""
+    return -2 * b * V[:, 0], -2 * b * V[:, 0] * S + 0.25 * (4 * b * b * np.sum(V * V, 1) - 8 * b) * V[:, 0]
+
+
+def monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed):
+    """2 pi <f> for each per-sample integrand f(sample), with standard errors (planar collisions).
+
+    Velocities from the 2-d Maxwellians (<V_a^2> = 1/(2b) per component), sigma uniform on the
+    unit circle (total angle 2 pi), the collision rule (3) applied literally.
+    """
+    rng = np.random.default_rng(seed)
+    tot = tot2 = None
+    n = 0
+    while n < N_SAMPLES:
+        V1 = rng.normal(scale=np.sqrt(0.5 / b_i), size=(CHUNK, 2))
+        V2 = rng.normal(scale=np.sqrt(0.5 / b_j), size=(CHUNK, 2))
+        th = rng.uniform(0, 2 * np.pi, size=CHUNK)
+        s = np.stack([np.cos(th), np.sin(th)], 1)
+        sg = np.sum(s * (V1 - V2), axis=1)
+        smp = {
+            "V1": V1, "V2": V2, "s": s, "sg": sg, "rate": np.where(sg > 0, sg, 0.0),
+            "V1p": V1 - (mu_ji * (1 + alpha) * sg)[:, None] * s,
+            "S1": _sonine(b_i, V1), "S2": _sonine(b_j, V2),
+        }
+        vals = np.array([np.broadcast_to(f, (CHUNK,)) for f in integrands(smp)])
+        tot = vals.sum(1) if tot is None else tot + vals.sum(1)
+        tot2 = (vals**2).sum(1) if tot2 is None else tot2 + (vals**2).sum(1)
+        n += CHUNK
+    mean = tot / n
+    se = np.sqrt(np.maximum(tot2 / n - mean**2, 0) / (n - 1))
+    return 2 * np.pi * mean, 2 * np.pi * se
+
+
+def _check(name, generated, factor, mc, scale):
+    """generated[k] == factor * mc[k] within 5 standard errors (a false alarm once in ~10^6 checks).
+
+    The Monte Carlo must resolve 3 % of ``scale`` for the c = 0 term and 30 % of the larger of the
+    coefficient and a fifth of ``scale`` for the cumulant coefficients (heavy-tailed Sonine weights;
+    their exact check is test_cumulant_terms_are_the_sonine_operator), so a wrong form cannot pass.
+    """
+    mean, se = mc
+    for k, g in enumerate(generated):
+        est, err = factor * mean[k], abs(factor) * se[k]
+        floor = 0.03 * scale if k == 0 else 0.3 * max(abs(g), 0.2 * scale)
+        assert err < floor, f"{name}[{k}]: Monte Carlo too noisy to test ({err} vs {floor})"
+        assert abs(g - est) < 5 * err + 1e-12 * scale, f"{name}[{k}]: generated {g} vs Monte Carlo {est} +- {err}"
+
+
+def _dxy(smp):
+    V1, V1p = smp["V1"], smp["V1p"]
+    return smp["rate"] * (V1p[:, 0] * V1p[:, 1] - V1[:, 0] * V1[:, 1])
+
+
+@pytest.mark.parametrize("k", range(len(PARAMS)))
+def test_cooling_and_fourth_moment_d2(k):
+    b_i, b_j, mu_ji, alpha = PARAMS[k]
+
+    def integrands(smp):
+        V1, V1p, r = smp["V1"], smp["V1p"], smp["rate"]
+        d2 = r * (np.sum(V1p**2, 1) - np.sum(V1**2, 1))
+        d4 = r * (np.sum(V1p**2, 1) ** 2 - np.sum(V1**2, 1) ** 2)
+        return [d2, d2 * smp["S1"], d2 * smp["S2"], d4, d4 * smp["S1"], d4 * smp["S2"]]
+
+    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 210 + k)
+    # zeta_i pair term: -(m_i/(d T_i)) int V^2 J = -(2 b_i/d) x core
+    z = P.cooling_rate_pair(b_i, b_j, mu_ji, alpha)
+    _check("cooling_rate_pair", z, -2 * b_i / D, (mean[:3], se[:3]), abs(z[0]) + 1 / np.sqrt(b_i))
+    # the fourth moment W from the cumulant-equation term e = (2 b_i)^2/(2 d (d+2)) W + zeta part
+    e = P.cumulant_equation_pair(b_i, b_j, mu_ji, alpha)
+    kk = (2 * b_i) ** 2 / (2 * D * (D + 2))
+    W = ((e[0] - z[0]) / kk, (e[1] - z[0] / 2 - z[1]) / kk, (e[2] - z[2]) / kk)
+    _check("fourth moment (cumulant_equation_pair)", W, 1.0, (mean[3:], se[3:]), abs(W[0]) + b_i**-1.5)
+
+
+@pytest.mark.parametrize("k", range(len(PARAMS)))
+def test_tau_and_lambda_d2(k):
+    b_i, b_j, mu_ji, alpha = PARAMS[k]
+
+    def integrands(smp):
+        V1, V2, dxy = smp["V1"], smp["V2"], _dxy(smp)
+        a = dxy * V1[:, 0] * V1[:, 1]  # h_i in the first slot (47)
+        b = dxy * V2[:, 0] * V2[:, 1]  # h_j in the second slot (48)
+        D2, D2c = _grad_weights(b_j, V2, smp["S2"])
+        lam = dxy * smp["s"][:, 1]  # (C2): sigma_y and d f_j / dV_2x
+        return [a, 0.0, a * smp["S2"], b, b * smp["S1"], 0.0, lam * D2, lam * D2 * smp["S1"], lam * D2c]
+
+    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 220 + k)
+    ta = P.tau_first_slot_pair(b_i, b_j, mu_ji, alpha)
+    _check("tau_first_slot_pair", ta, -4 * b_i**2, (mean[0:3], se[0:3]), abs(ta[0]))
+    tb = P.tau_second_slot_pair(b_i, b_j, mu_ji, alpha)
+    _check("tau_second_slot_pair", tb, -4 * b_i**2 * mu_ji / (1 - mu_ji), (mean[3:6], se[3:6]), abs(ta[0]))
+    lam = P.lambda_pair(b_i, b_j, mu_ji, alpha)
+    _check("lambda_pair (and its vanishing cumulant terms)", (lam, 0.0, 0.0), -2 * b_i, (mean[6:], se[6:]), abs(lam))
+
+
+@pytest.mark.parametrize("k", range(len(PARAMS)))
+def test_collisional_transfer_d2(k):
+    b_i, b_j, mu_ji, alpha = PARAMS[k]
+
+    def integrands(smp):
+        V1, V2, s, sg = smp["V1"], smp["V2"], smp["s"], smp["sg"]
+        w = np.where(sg > 0, sg * sg, 0.0)  # Theta(sigma.g) (sigma.g)^2 of (22)
+        wxy = w * s[:, 0] * s[:, 1]
+        D1, D1c = _grad_weights(b_i, V1, smp["S1"])
+        wb = wxy * s[:, 1]  # the shift a sigma sigma_y x of (22)
+        return [w, wxy * V1[:, 0] * V1[:, 1], wxy * V2[:, 0] * V2[:, 1], wb * D1, wb * D1c, wb * D1 * smp["S2"]]
+
+    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 230 + k)
+    pp = P.pressure_pair(b_i, b_j, mu_ji, alpha)
+    _check("pressure_pair", (pp,), 1 / (2 * D), (mean[0:1], se[0:1]), pp)  # 1/d of the trace, times 1/2
+    ki, kj, k0, kci, kcj = P.collisional_viscosity_pair(b_i, b_j, mu_ji, alpha)
+    _check("collisional_viscosity_pair[k_i]", (ki,), 2 * b_i**2 * mu_ji, (mean[1:2], se[1:2]), abs(ki) + abs(kj))
+    _check("collisional_viscosity_pair[k_j]", (kj,), 2 * b_j**2 * (1 - mu_ji), (mean[2:3], se[2:3]), abs(ki) + abs(kj))
+    _check("collisional_viscosity_pair[bulk]", (k0, kci, kcj), -0.5, (mean[3:], se[3:]), abs(k0))
+
+
+# ------------------------------------------------------------------------------ cumulant terms, exactly
+# In d dimensions the Sonine weight of species k is
+# (c_k/4)(b^2V^4 - (d+2) bV^2 + d(d+2)/4) e^{-bV^2} = (c_k/4)(b^2 d^2/db^2 + (d+2) b d/db + d(d+2)/4) e^{-bV^2};
+# for K = (b/pi)^{d/2} I(b) the c_k coefficient is (b/pi)^{d/2} (1/4)(b^2 I'' + (d+2) b I' + d(d+2) I/4),
+# evaluated with mpmath's numerical derivatives of the c = 0 term at 30 digits.
+def _sonine_operator(K, b):
+    h = mpmath.mpf(D) / 2
+
+    def I(bb):
+        return K(bb) / bb**h
+
+    return b**h * (b * b * mpmath.diff(I, b, 2) + (D + 2) * b * mpmath.diff(I, b, 1) + mpmath.mpf(D * (D + 2)) / 4 * I(b)) / 4
+
+
+def _cases():
+    z = lambda bi, bj, m, a: Q.cooling_rate_pair(bi, bj, m, a)  # noqa: E731
+    kk = lambda bi: (2 * bi) ** 2 / (2 * D * (D + 2))  # noqa: E731
+
+    def W(bi, bj, m, a):  # the fourth-moment integral, undone from the cumulant-equation term
+        e, zz = Q.cumulant_equation_pair(bi, bj, m, a), z(bi, bj, m, a)
+        return ((e[0] - zz[0]) / kk(bi), (e[1] - zz[0] / 2 - zz[1]) / kk(bi), (e[2] - zz[2]) / kk(bi))
+
+    return {
+        "cooling_rate_pair": (z, lambda bi, m: -2 * bi / D),
+        "fourth moment": (W, lambda bi, m: mpmath.mpf(1)),
+        "tau_first_slot_pair": (Q.tau_first_slot_pair, lambda bi, m: -4 * bi**2),
+        "tau_second_slot_pair": (Q.tau_second_slot_pair, lambda bi, m: -4 * bi**2 * m / (1 - m)),
+        "collisional_viscosity_pair[bulk]": (lambda bi, bj, m, a: Q.collisional_viscosity_pair(bi, bj, m, a)[2:],
+                                             lambda bi, m: mpmath.mpf(-1) / 2),
+    }
+
+
+@pytest.mark.parametrize("name", sorted(_cases()))
+@pytest.mark.parametrize("k", range(len(PARAMS)))
+def test_cumulant_terms_are_the_sonine_operator(name, k):
+    fn, pre = _cases()[name]
+    with mpmath.workdps(30):
+        bi, bj, m, a = (mpmath.mpf(v) for v in PARAMS[k])
+        val = fn(bi, bj, m, a)
+        # 30-digit arithmetic, numerical derivatives good to ~1e-20: 1e-12 is far above both
+        if name not in ("tau_first_slot_pair", "collisional_viscosity_pair[bulk]"):
+            want_i = pre(bi, m) * _sonine_operator(lambda b: fn(b, bj, m, a)[0] / pre(b, m), bi)
+            assert float(val[1]) == pytest.approx(float(want_i), rel=1e-12, abs=1e-14)
+        if name != "tau_second_slot_pair":
+            want_j = _sonine_operator(lambda b: fn(bi, b, m, a)[0], bj)
+            assert float(val[2]) == pytest.approx(float(want_j), rel=1e-12, abs=1e-14)
+
+
+# ------------------------------------------------------------------------------ renderings and combinations
+def _fast_args(b_i, b_j, mu_ji, alpha):
+    mu_ij = 1 - mu_ji
+    return (b_i, b_j, mu_ji, alpha, mu_ij, mu_ij * b_j - mu_ji * b_i, math.sqrt(b_i), math.sqrt(b_j), math.sqrt(b_i + b_j))
+
+
+def _self_args(b, alpha):
+    return (b, alpha, math.sqrt(b))
+
+
+def _as_tuple(x):
+    return x if isinstance(x, tuple) else (x,)
+
+
+@pytest.mark.parametrize("mod,mp_mod", [(P, Q), (F, Fm), (M, Mm)])
+def test_float_and_mpmath_renderings_agree(mod, mp_mod):
+    """Float code against its 50-digit twin at generic points: rounding only (1e-13 relative).
+
+    Points away from the elastic, equal-temperature limit, where no output is a small difference.
+    """
+    rng = np.random.default_rng(7)
+    with mpmath.workdps(50):
+        for name in mod.__all__:
+            fn, fm = getattr(mod, name), getattr(mp_mod, name)
+            for _ in range(4):
+                bi, bj, mu, al = rng.uniform(0.3, 2.5), rng.uniform(0.3, 2.5), rng.uniform(0.1, 0.9), rng.uniform(0.2, 0.95)
+                nargs = fn.__code__.co_argcount
+                if mod is M:
+                    args = (al, 0.3, 1.9, float(rng.choice([0.0, 1.0])), 0.05)[:nargs]
+                    if name == "reduced_cooling_rate":
+                        args = (al, 1.9, 0.05)
+                elif name.endswith("_self"):
+                    args = _self_args(bi, al)
+                elif mod is F:
+                    args = _fast_args(bi, bj, mu, al)
+                else:
+                    args = (bi, bj, mu, al)
+                x, y = _as_tuple(fn(*args)), _as_tuple(fm(*[mpmath.mpf(v) for v in args]))
+                assert len(x) == len(y)
+                for u, v in zip(x, y):
+                    # a few hundred float operations: relative rounding ~1e-15, 1e-13 leaves room
+                    assert abs(u - float(v)) <= 1e-13 * abs(float(v)) + 1e-15, (name, args)
+
+
+def test_fast_functions_are_the_pair_functions():
+    """The combined d = 2 functions against the d = 2 pair functions (same derivations, rewritten)."""
+    rng = np.random.default_rng(8)
+    for _ in range(5):
+        bi, bj, mu, al = rng.uniform(0.3, 2.5), rng.uniform(0.3, 2.5), rng.uniform(0.1, 0.9), rng.uniform(0.2, 0.95)
+        fa = _fast_args(bi, bj, mu, al)
+        z, e = P.cooling_rate_pair(bi, bj, mu, al), P.cumulant_equation_pair(bi, bj, mu, al)
+        ta, tb = P.tau_first_slot_pair(bi, bj, mu, al), P.tau_second_slot_pair(bi, bj, mu, al)
+        lam, pres = P.lambda_pair(bi, bj, mu, al), P.pressure_pair(bi, bj, mu, al)
+        cv = P.collisional_viscosity_pair(bi, bj, mu, al)
+        # float rewritings (Horner in A, (delta, D) forms) of the same expressions: 1e-12 relative
+        approx = lambda v: pytest.approx(v, rel=1e-12, abs=1e-13)  # noqa: E731
+        assert F.cooling_maxwell_pair(*fa) == approx(z[0])
+        assert F.homogeneous_pair(*fa) == approx(tuple(z) + tuple(e))
+        assert F.viscosity_pair(*fa) == approx((ta[0], ta[2], tb[0], tb[1], lam) + tuple(cv) + (pres,))
+        assert F.kinetic_pair(*fa) == approx((ta[0], ta[2], tb[0], tb[1], lam))
+        # self collisions: b_j = b_i, mu_ji = 1/2, c_j = c_i
+        sa = _self_args(bi, al)
+        zs, es = P.cooling_rate_pair(bi, bi, 0.5, al), P.cumulant_equation_pair(bi, bi, 0.5, al)
+        tas, tbs = P.tau_first_slot_pair(bi, bi, 0.5, al), P.tau_second_slot_pair(bi, bi, 0.5, al)
+        cvs = P.collisional_viscosity_pair(bi, bi, 0.5, al)
+        assert F.cooling_maxwell_self(*sa) == approx(zs[0])
+        assert F.homogeneous_self(*sa) == approx((zs[0], zs[1] + zs[2], es[0], es[1] + es[2]))
+        want = (tas[0] + tbs[0], tas[2] + tbs[1], P.lambda_pair(bi, bi, 0.5, al), cvs[0] + cvs[1], cvs[2],
+                cvs[3] + cvs[4], P.pressure_pair(bi, bi, 0.5, al))
+        assert F.viscosity_self(*sa) == approx(want)
+        assert F.kinetic_self(*sa) == approx(want[:3])
+
+
+# ------------------------------------------------------------------------------ one species, the literature
+def _a2(alpha, d):
+    """a_2(alpha) of the homogeneous cooling state, first Sonine (van Noije & Ernst, Granular Matter 1, 57 (1998))."""
+    return 16 * (1 - alpha) * (1 - 2 * alpha**2) / (9 + 24 * d - alpha * (41 - 8 * d) + 30 * (1 - alpha) * alpha**2)
+
+
+def _eta0_in_our_units(d):
+    """eta_0 (dilute elastic, first Sonine) = (d+2) Gamma(d/2) sqrt(mT) / (8 pi^{(d-1)/2} sigma^{d-1}),
+    in the reduced units nu eta/(nT), nu = sqrt(pi) n sigma^{d-1} v0, v0 = sqrt(4T/m):
+    (d+2) Gamma(d/2) / (4 pi^{(d-2)/2}) (5/8 for spheres, 1 for disks)."""
+    return (d + 2) * math.gamma(d / 2) / (4 * math.pi ** ((d - 2) / 2))
+
+
+def _dilute_literature(alpha, d):
+    """(a_2, zeta*, eta*) of one dilute species, first Sonine, free cooling, in the library's reduced units.
+
+    Brey, Dufty, Kim & Santos, PRE 58, 4638 (1998) / Garzo, Santos & Montanero, Physica A 376, 94 (2007),
+    in units of nu_0 = p/eta_0: zeta*_0 = (d+2)/(4d) (1-alpha^2)(1 + 3 a_2/16),
+    nu*_eta = 3/(4d) (1 - alpha + 2d/3)(1+alpha)(1 - a_2/32), eta*_0 = 1/(nu*_eta - zeta*_0/2).
+    Converted: zeta/nu = zeta*_0 nu_0/nu = zeta*_0 / eta0*, eta nu/(nT) = eta*_0 eta0* (eta0* of _eta0_in_our_units).
+    """
+    a2 = _a2(alpha, d)
+    z0 = (d + 2) / (4 * d) * (1 - alpha**2) * (1 + 3 * a2 / 16)
+    nu_eta = 3 / (4 * d) * (1 - alpha + 2 * d / 3) * (1 + alpha) * (1 - a2 / 32)
+    e0 = _eta0_in_our_units(d)
+    return a2, z0 / e0, e0 / (nu_eta - z0 / 2)
+
+
+@pytest.mark.parametrize("d,mod", [(2, M), (3, M3)])
+@pytest.mark.parametrize("alpha", [1.0, 0.95, 0.8, 0.6, 0.3, 0.1])
+def test_dilute_one_species_against_the_literature(d, mod, alpha):
+    a2, zeta, eta = _dilute_literature(alpha, d)
+    c = mod.cumulant(alpha)
+    # the same rational functions evaluated two ways: rounding only
+    assert c / 2 == pytest.approx(a2, rel=1e-12, abs=1e-15)
+    assert mod.reduced_cooling_rate(alpha, 1.0, c) == pytest.approx(zeta, rel=1e-12, abs=1e-15)
+    got = mod.reduced_viscosity(alpha, 0.0, 1.0, 0.0, c)
+    assert got[0] == pytest.approx(eta, rel=1e-12)
+    assert got[2] == 0.0 and got[3] == 1.0  # no collisional transfer at phi = 0
+
+
+def test_dilute_elastic_disks_first_sonine_is_one():
+    """The contract: with nu = sqrt(pi) n sigma v0 the dilute elastic first-Sonine eta* of disks is exactly 1."""
+    assert M.reduced_viscosity(1.0, 0.0, 1.0, 0.0, 0.0)[0] == pytest.approx(1.0, rel=1e-15)
+    assert M.cumulant(1.0) == 0.0
+
+
+@pytest.mark.parametrize("phi,chi", [(0.05, 1.1), (0.3, 2.2), (0.6, 5.0)])
+def test_dense_elastic_disks_gass(phi, chi):
+    """Enskog viscosity of elastic disks, first Sonine (Gass, J. Chem. Phys. 54, 1898 (1971)):
+    eta/eta_0 = 1/chi + 2 phi + (1 + 8/pi) chi phi^2, and the pressure p/(nT) = 1 + 2 phi chi."""
+    eta, eta_k, _, p = M.reduced_viscosity(1.0, phi, chi, 0.0, 0.0)
+    assert eta == pytest.approx(1 / chi + 2 * phi + (1 + 8 / math.pi) * chi * phi**2, rel=1e-13)  # rounding only
+    assert eta_k == pytest.approx((1 + phi * chi) / chi, rel=1e-13)  # kinetic part (1 + phi chi)/chi
+    assert p == pytest.approx(1 + 2 * phi * chi, rel=1e-14)
+
+
+@pytest.mark.parametrize("alpha", [0.9, 0.5])
+def test_inelastic_disk_pressure(alpha):
+    """p/(nT) = 1 + (1 + alpha) phi chi for inelastic disks (Jenkins & Richman, Phys. Fluids 28, 3485 (1985))."""
+    c = M.cumulant(alpha)
+    assert M.reduced_viscosity(alpha, 0.25, 1.7, 0.0, c)[3] == pytest.approx(1 + (1 + alpha) * 0.25 * 1.7, rel=1e-14)
