@@ -6,7 +6,9 @@ Phys. Rev. E 67, 021204 (2003): the Enskog equation of a driven
 number of species, solved by an extension of Bird's DSMC in the local
 Lagrangian frame of uniform shear flow, and the Navier-Stokes shear viscosity
 :math:`\\eta^* = -\\lim P^*_{xy}/a^*` (64) measured from it, beside the theory of
-:mod:`granvisc` for the same :class:`granvisc.Mixture`.
+:mod:`granvisc` for the same :class:`granvisc.Mixture`.  Hard disks too: a mixture with
+``dimension=2`` is simulated in the plane (planar velocities and collision directions, the
+area fraction, :math:`\\nu = \\sqrt\\pi n\\sigma_{12}v_0`; :mod:`esmc.state`).
 
 Modules: :mod:`esmc.state` (system, particles, initial state),
 :mod:`esmc.rng` (per-replica streams), :mod:`esmc.stream` (free streaming,

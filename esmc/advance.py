@@ -2,7 +2,7 @@
 
 A step (Section V, in the paper's order):
 
-1. :math:`\\Delta t = h/\\nu(T)` with :math:`\\nu = \\sqrt\\pi n\\sigma_{ab}^2 v_0(T)` (61), so that
+1. :math:`\\Delta t = h/\\nu(T)` with :math:`\\nu = \\sqrt\\pi n\\sigma_{ab}^{d-1} v_0(T)` (61), so that
    :math:`\\nu\\Delta t = h` stays fixed while the shearing work heats the system;
 2. free streaming under the shear, :math:`V_x\\to V_x - aV_y\\Delta t` (:mod:`esmc.stream`);
 3. the collision stage (:mod:`esmc.collide`);
@@ -26,6 +26,13 @@ A step (Section V, in the paper's order):
 What the collision stage and step 5 measure beyond what the dynamics needs is
 set by the bit mask ``CF_MEAS`` (``MEAS_*`` of :mod:`esmc.measure`); the
 dynamics does not depend on it.
+
+Dimension.  ``CF_DIM`` is d = 3 (spheres) or 2 (disks): the temperature is
+:math:`T = \\sum m V^2/(dN)`, the cooling rate :math:`\\zeta = (\\text{energy lost})/(\\tfrac d2 NT\\Delta t)`,
+the fourth moments are reduced by the Maxwellian :math:`\\langle V^4\\rangle = d(d+2)(T/m)^2`, and the
+collision stage draws :math:`\\hat\\sigma` on the sphere or on the circle.  For d = 3 every expression
+is the one it was before disks were added (``dim * ntot`` with ``dim = 3.0`` is ``3.0 * ntot``,
+``dim * (dim + 2.0)`` is 15.0), so 3-d runs are bit for bit unchanged.
 
 All per-replica state lives in arrays (see :mod:`esmc.state`), so a run can be
 stopped after any call of :func:`advance` and resumed bit-for-bit.
@@ -74,7 +81,8 @@ CF_CREB = 6  # rebase after this many collisions per particle since the last one
 CF_T0 = 7  # initial temperature [energy]
 CF_THERMO = 8  # 1: Gaussian thermostat xi = zeta (driven); 0: none (xi = 0)
 CF_MEAS = 9  # diagnostics bit mask (MEAS_* of esmc.measure)
-NCF = 10
+CF_DIM = 10  # dimension d: 3 (spheres) or 2 (disks, velocities in the x-y plane)
+NCF = 11
 
 # ---- per-replica float scalars, array (R, NST) ---------------------------
 ST_LAM = 0  # lambda of S [-]
@@ -94,7 +102,7 @@ NIST = 6
 
 
 @jit
-def retune_bounds(wmax, sums, off, masses, pair, T, a):
+def retune_bounds(wmax, sums, off, masses, pair, T, a, dim):
     """Let the bounds :math:`g_{\\max}` follow the partial temperatures (at a rebase).
 
     The initial bound of pair (i, j) is ``BOUND_SIGMAS`` thermal standard deviations
@@ -106,16 +114,17 @@ def retune_bounds(wmax, sums, off, masses, pair, T, a):
     far too high (wasted candidates).  Here it is set to the same number of
     standard deviations (``BOUND_SIGMAS``) of the current :math:`\\sqrt{T_i/m_i + T_j/m_j}`, plus the shear
     shift :math:`a\\sigma_{ij}/2`, whenever that is above the current bound or below
-    half of it.  ``wmax`` is in units of :math:`\\sqrt T`.
+    half of it.  ``wmax`` is in units of :math:`\\sqrt T`; ``dim`` is the dimension d
+    (:math:`T_i/m_i = \\sum_k|V_k|^2/(dN_i)`).
     """
     s = masses.shape[0]
     rt = np.sqrt(T)
     for i in range(s):
         ni = off[i + 1] - off[i]
-        vi = species_v2(sums[i], 1.0, 0.0) / (3.0 * ni)  # T_i/m_i (U = V right after a rebase)
+        vi = species_v2(sums[i], 1.0, 0.0) / (dim * ni)  # T_i/m_i (U = V right after a rebase)
         for j in range(s):
             nj = off[j + 1] - off[j]
-            vj = species_v2(sums[j], 1.0, 0.0) / (3.0 * nj)
+            vj = species_v2(sums[j], 1.0, 0.0) / (dim * nj)
             want = (BOUND_SIGMAS * np.sqrt(vi + vj) + 0.5 * a * pair[i, j, PR_ELL]) / rt
             cur = wmax[i, j]
             if want > cur or want < 0.5 * cur:
@@ -136,9 +145,12 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
     lam = st[ST_LAM]
     gam = st[ST_GAM]
     flags = int(cfg[CF_MEAS])
+    # dimension d: T = sum m V^2/(d N); d(d+2) (T/m)^2 is the Maxwellian <V^4>
+    dim = cfg[CF_DIM]
+    qnorm = dim * (dim + 2.0)
 
     e2 = kinetic_energy2(sums, masses, lam, gam)
-    T = e2 / (3.0 * ntot)
+    T = e2 / (dim * ntot)
     sqrt_t = np.sqrt(T)
     nu = cfg[CF_NUC] * sqrt_t
     dt = cfg[CF_H] / nu
@@ -149,7 +161,7 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
     # 3. collisions
     for q in range(NACC):
         acc[q] = 0.0
-    collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, flags)
+    collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, flags, int(dim))
 
     # 4. thermostat: restore the energy dissipated by inelasticity
     e2a = kinetic_energy2(sums, masses, lam, gam)
@@ -161,7 +173,7 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
     # happen, so they are reduced with the mean of the two.  (With T at the
     # start of the step, p^c* would be low by zeta* h p^c*/2, 5e-4 at Fig. 5's
     # point: an O(dt) error made O(dt^2).)
-    T_coll = 0.5 * (e2 + e2a) / (3.0 * ntot)
+    T_coll = 0.5 * (e2 + e2a) / (dim * ntot)
 
     st[ST_LAM] = lam
     st[ST_GAM] = gam
@@ -179,7 +191,7 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
     b = n_step // bin_steps
     if b < series.shape[0]:
         e2e = kinetic_energy2(sums, masses, lam, gam)
-        T_end = e2e / (3.0 * ntot)
+        T_end = e2e / (dim * ntot)
         row = series[b]
         row[S_NU] = st[ST_SNU]
         row[S_NSTEPS] += 1.0
@@ -195,8 +207,8 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
         if flags & MEAS_PC:
             for q in range(6):
                 row[S_PC + q] += acc[A_PC + q] * invc
-        # zeta* = zeta/nu, zeta = (energy lost)/((3/2) N T dt)
-        invz = 1.0 / (3.0 * ntot * T_coll * cfg[CF_H])
+        # zeta* = zeta/nu, zeta = (energy lost)/((d/2) N T dt)
+        invz = 1.0 / (dim * ntot * T_coll * cfg[CF_H])
         if flags & MEAS_ZETA:
             row[S_ZETA] += acc[A_D2RB] * invz
         if flags & MEAS_LITERAL:
@@ -211,12 +223,12 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
         for i in range(s):
             ni = off[i + 1] - off[i]
             v2 = species_v2(sums[i], lam, gam)
-            ti_over_m = v2 / (3.0 * ni)  # T_i/m_i
+            ti_over_m = v2 / (dim * ni)  # T_i/m_i
             row[S_SPECIES + i] += masses[i] * ti_over_m / T_end
             if flags & MEAS_MOM4:
-                # q_i = m_i^2 <V^4>_i / (15 T^2); c_i = 2(<q_i>/<gamma_i>^2 - 1) from the averages
+                # q_i = m_i^2 <V^4>_i / (d(d+2) T^2) (d = 3: 15); c_i = 2(<q_i>/<gamma_i>^2 - 1) from the averages
                 v4 = species_v4(sums[i], lam, gam)
-                row[S_SPECIES + s + i] += masses[i] * masses[i] * (v4 / ni) / (15.0 * T_end * T_end)
+                row[S_SPECIES + s + i] += masses[i] * masses[i] * (v4 / ni) / (qnorm * T_end * T_end)
 
     # 6. rebase when S has drifted or enough collisions have accumulated round-off
     if (
@@ -229,7 +241,7 @@ def step(U, off, masses, pair, cfg, st, ist, carry, wmax, sums, rng, acc, series
         st[ST_GAM] = 0.0
         ist[IS_SINCE] = 0
         ist[IS_NREB] += 1
-        retune_bounds(wmax, sums, off, masses, pair, kinetic_energy2(sums, masses, 1.0, 0.0) / (3.0 * ntot), a)
+        retune_bounds(wmax, sums, off, masses, pair, kinetic_energy2(sums, masses, 1.0, 0.0) / (dim * ntot), a, dim)
 
 
 @pjit

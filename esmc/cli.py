@@ -282,7 +282,8 @@ def _report(res) -> str:
         lines.append(f"  {name:<18} {_fmt(v, se):<26} {'' if tv is None else _fmt(tv)}")
 
     lines.append(f"esmc: {p['replicas']} replicas x {p['particles']} particles, {p['duration']:g} collision times, "
-                 f"a*(0) = {', '.join(f'{a:g}' for a in p['shear'])}, seed {p['seed']}")
+                 f"a*(0) = {', '.join(f'{a:g}' for a in p['shear'])}, seed {p['seed']}"
+                 + (", hard disks (d = 2)" if p["mixture"].get("dimension") == 2 else ""))
     lines.append(f"  {'':<18} {'simulation':<26} theory")
     row("eta*", res.eta, res.eta_stderr, th.get("eta"))
     row("eta*_kinetic", res.eta_kinetic, res.eta_kinetic_stderr, th.get("eta_kinetic"))
@@ -303,7 +304,8 @@ def _report(res) -> str:
     lines.append(f"  mean a* in the window {res.a_star:.4g}; {res.collisions_per_particle:.4g} collisions per particle; "
                  f"{res.candidates:.4g} candidates, {res.collisions:.4g} collisions; {res.wall_seconds:.3g} s")
     if res.theory is None:
-        lines.append("  (no theory values: this granvisc has no shear_viscosity)")
+        lines.append("  (no theory values: this granvisc has no shear_viscosity"
+                     + (f" for dimension {p['mixture']['dimension']})" if "dimension" in p["mixture"] else ")"))
     return "\n".join(lines)
 
 

@@ -58,6 +58,19 @@ candidates are accepted.  The same is done for the energy dissipated,
 :math:`(1-\\alpha_{ij}^2)\\tfrac12 m_im_j/(m_i+m_j)(g\\cdot\\hat\\sigma)^2` per collision, which gives
 :math:`\\zeta` (23).
 
+Hard disks (d = 2, ``dim = 2``).  The same stage in the x-y plane: :math:`\\hat\\sigma` uniform on
+the circle, the rate :math:`\\omega_{k\\ell} = 2\\pi\\sigma_{ij}n_j\\chi_{ij}|g\\cdot\\hat\\sigma|`
+(``PR_RATE`` is :math:`S_d\\sigma_{ij}^{d-1}n_j\\chi_{ij}` with the full solid angle :math:`S_3 = 4\\pi`,
+:math:`S_2 = 2\\pi`, :mod:`esmc.state`), so that
+:math:`\\langle\\Theta(g\\cdot\\hat\\sigma)2\\pi|g\\cdot\\hat\\sigma|\\rangle_{\\hat\\sigma} = 2g` and the loop (i, j)
+produces :math:`\\tfrac12 N_in_j\\chi_{ij}\\,2\\sigma_{ij}\\langle g\\rangle\\Delta t` collisions, the Enskog
+collision frequency of disks (the hemisphere integral :math:`\\int d\\hat\\sigma\\,\\Theta(\\hat\\sigma\\cdot\\hat g)
+\\hat\\sigma\\cdot\\hat g = \\pi^{(d-1)/2}/\\Gamma((d+1)/2)` is :math:`\\pi` for d = 3 and 2 for d = 2).  The
+shear shift :math:`a\\sigma_{ij}\\hat\\sigma_y`, the scattering rules and the transfer (70), with
+:math:`n/(N\\Delta t)` in units of an area density, are unchanged: :math:`P^c` then carries
+:math:`n\\sigma_{ij}\\cdot\\sigma_{ij}^{d-1}n_j\\chi_{ij} \\propto \\sigma_{ij}^d`.  The velocities keep
+three components; the third is zero throughout.
+
 Cost: a candidate reads two particles and draws four or five random numbers;
 an accepted one also writes the two particles and updates their moment sums.
 Nothing here is O(N).
@@ -73,7 +86,7 @@ from .rng import to_unit, xo_next
 
 # ---- per ordered pair parameters, array (s, s, NPAIR) --------------------
 PR_ELL = 0  # transfer length: sigma_ij (0 in the Boltzmann limit phi = 0) [length]
-PR_RATE = 1  # 4 pi sigma_ij^2 n_j chi_ij: omega = PR_RATE |g.sigma| [1/length]
+PR_RATE = 1  # S_d sigma_ij^(d-1) n_j chi_ij (d = 3: 4 pi sigma_ij^2; d = 2: 2 pi sigma_ij): omega = PR_RATE |g.sigma| [1/length]
 PR_MUJI = 2  # mu_ji = m_j/(m_i+m_j) [-]
 PR_MUIJ = 3  # mu_ij = m_i/(m_i+m_j) [-]
 PR_OPA = 4  # 1 + alpha_ij [-]
@@ -118,7 +131,7 @@ BATCH = 32
 
 
 @jit
-def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, flags):
+def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, flags, dim):
     """Run the collision stage of one step for one replica.
 
     Each *draw* is a pair (k, l) and a random axis :math:`\\pm\\hat\\sigma`; it stands for the
@@ -170,6 +183,10 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
         sums over accepted collisions (``MEAS_LITERAL``).  The dynamics (which
         candidates are accepted, the velocities, the thermostat's dissipation
         ``A_D2``) does not depend on them, bit for bit.
+    dim : int
+        Dimension: 3 (spheres: :math:`\\hat\\sigma` uniform on the sphere) or 2 (disks:
+        :math:`\\hat\\sigma` uniform on the circle in the x-y plane, :math:`\\hat\\sigma_z = 0`, so
+        that the z components of the velocities, zero from the start, stay zero).
 
     Notes
     -----
@@ -183,6 +200,7 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
     the measurement window).
     """
     s = off.shape[0] - 1
+    planar = dim == 2
     do_pc = (flags & MEAS_PC) != 0
     do_z = (flags & MEAS_ZETA) != 0
     do_m4 = (flags & MEAS_MOM4) != 0
@@ -250,8 +268,8 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
                         ll += 1
                     k = oi + kk
                     l = oj + ll
-                    # random axis, uniform on the sphere (Marsaglia 1972), two 32-bit
-                    # uniforms per word (resolution 2**-32 on the axis components)
+                    # random axis: a point (u1, u2) uniform in the unit disk by rejection, two
+                    # 32-bit uniforms per word (resolution 2**-32 on the axis components)
                     while True:
                         r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
                         u1 = (np.float64(r >> _U32) + 0.5) * INV31 - 1.0
@@ -259,13 +277,22 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
                         q = u1 * u1 + u2 * u2
                         if q < 1.0:
                             break
-                    f = 2.0 * np.sqrt(1.0 - q)
+                    if planar:
+                        # uniform on the circle: the doubled polar angle of (u1, u2), (cos 2t, sin 2t);
+                        # q > 0 always (u1, u2 are odd multiples of 2**-32)
+                        iq = 1.0 / q
+                        bx[b] = (u1 * u1 - u2 * u2) * iq
+                        by[b] = 2.0 * u1 * u2 * iq
+                        bz[b] = 0.0
+                    else:
+                        # uniform on the sphere (Marsaglia 1972)
+                        f = 2.0 * np.sqrt(1.0 - q)
+                        bx[b] = u1 * f
+                        by[b] = u2 * f
+                        bz[b] = 1.0 - 2.0 * q
                     r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
                     bk[b] = k
                     bl[b] = l
-                    bx[b] = u1 * f
-                    by[b] = u2 * f
-                    bz[b] = 1.0 - 2.0 * q
                     bu[b] = to_unit(r)
                     touch += U[k, 0] + U[l, 0]
                 # pass 2: the candidates in order, with the current velocities

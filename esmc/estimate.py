@@ -111,13 +111,13 @@ def bin_means(series: np.ndarray):
     return series[0, :, S_NU], means, filled
 
 
-def timeseries(series: np.ndarray, s: int) -> dict:
-    """The per-bin time series (reduced units) from the accumulated series of ``s`` species.
+def timeseries(series: np.ndarray, s: int, dim: int = 3) -> dict:
+    """The per-bin time series (reduced units) from the accumulated series of ``s`` species in dimension ``dim``.
 
     Returns a dict of arrays: ``s`` (nbins) the :math:`\\nu`-time at the end of each
     bin; and per replica (R, nbins): ``a_star``, ``pxy_kinetic``,
     ``pxy_collisional``, ``pxy_collisional_accepted`` (literal (70)),
-    ``pressure`` (:math:`p^* = \\mathrm{tr}P^*/3`), ``pressure_kinetic``,
+    ``pressure`` (:math:`p^* = \\mathrm{tr}P^*/d`: the mean of the d diagonal elements), ``pressure_kinetic``,
     ``pressure_collisional``, ``zeta``, ``zeta_accepted``, ``ln_T`` (relative to
     the nominal :math:`T(0)`), ``candidates``, ``collisions``, ``bound_raises``,
     ``clipped`` (per step means); (R, nbins, s) ``gamma``, ``q`` and ``c`` (from the bin
@@ -137,9 +137,9 @@ def timeseries(series: np.ndarray, s: int) -> dict:
         "pxy_kinetic": pk[:, :, 3],
         "pxy_collisional": pc[:, :, 3],
         "pxy_collisional_accepted": pc70[:, :, 3],
-        "pressure_kinetic": pk[:, :, :3].mean(axis=-1),
-        "pressure_collisional": pc[:, :, :3].mean(axis=-1),
-        "pressure_collisional_accepted": pc70[:, :, :3].mean(axis=-1),
+        "pressure_kinetic": pk[:, :, :dim].mean(axis=-1),
+        "pressure_collisional": pc[:, :, :dim].mean(axis=-1),
+        "pressure_collisional_accepted": pc70[:, :, :dim].mean(axis=-1),
         "pressure_tensor_kinetic": pk,
         "pressure_tensor_collisional": pc,
         "zeta": m[:, :, S_ZETA],

@@ -22,9 +22,9 @@ particles) and recomputed exactly at every rebase:
 =====  ===========================================================
 
 From them the kinetic pressure tensor (69), :math:`P^k = \\sum_i (m_in_i/N_i)\\sum_k V_kV_k`,
-the partial temperatures :math:`T_i = m_i\\sum_k|V_k|^2/(3N_i)` and the fourth
-moments :math:`\\langle V^4\\rangle_i` follow by contraction with :math:`S`, at a cost
-independent of the number of particles.
+the partial temperatures :math:`T_i = m_i\\sum_k|V_k|^2/(dN_i)` (d = 3; d = 2 for disks, whose
+:math:`U_z` is zero throughout) and the fourth moments :math:`\\langle V^4\\rangle_i` follow by
+contraction with :math:`S`, at a cost independent of the number of particles.
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ S_NCOLL = 24  # accepted collisions in the step
 S_LNT = 25  # ln(T/T(0)) [-]
 S_NBOUND = 26  # raises of a bound omega_max in the step (see esmc.collide)
 S_CLIP = 27  # acceptance probability lost to too-low bounds in the step: sum of (omega/omega_max - 1) [-]
-S_SPECIES = 28  # then s entries gamma_i = T_i/T, then s entries q_i = m_i^2 <V^4>_i/(15 T^2)
+S_SPECIES = 28  # then s entries gamma_i = T_i/T, then s entries q_i = m_i^2 <V^4>_i/(d(d+2) T^2) (d = 3: 15)
 # The fourth cumulant (43) is c_i = 2(<q_i>/<gamma_i>^2 - 1) from averages of q_i and gamma_i
 # (esmc.estimate): a ratio of averages, not an average of per-step ratios, which would carry
 # a bias of -4/(3 N_i + 2) (Maxwellian, N_i particles of species i).

@@ -23,7 +23,7 @@ from .estimate import ESTIMATORS, resolve_estimator, window_mask
 from .measure import MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA
 from .rates import AUTO_COLLISIONS_PER_STEP, MAX_COLLISIONS_PER_STEP, check_time_step, collision_fractions
 from .rates import relaxation_times, stationary_gamma
-from .state import EsmcWarning, System, build_system
+from .state import EsmcWarning, System, build_system, mixture_dimension
 
 __all__ = ["plan", "RunPlan", "threads_arg", "check_memory", "state_bytes", "DIAGNOSTICS", "VERSION"]
 
@@ -157,8 +157,11 @@ def shear_list(shear, replicas):
 
 
 def mixture_params(mixture) -> dict:
-    """The mixture's part of the run record (``params["mixture"]``): plain lists and floats."""
-    return {
+    """The mixture's part of the run record (``params["mixture"]``): plain lists and floats.
+
+    ``"dimension"`` is there only for disks (d = 2): the record, and so the sweep keys and
+    seeds, of a 3-d mixture are those it had before disks were added."""
+    out = {
         "masses": np.asarray(mixture.masses, float).ravel().tolist(),
         "diameters": np.asarray(mixture.diameters, float).ravel().tolist(),
         "fractions": np.asarray(mixture.fractions, float).ravel().tolist(),
@@ -167,6 +170,10 @@ def mixture_params(mixture) -> dict:
         "chi": np.asarray(mixture.chi, float).reshape(mixture.s, mixture.s).tolist(),
         "reference": list(mixture.reference),
     }
+    dim = mixture_dimension(mixture)
+    if dim != 3:
+        out["dimension"] = dim
+    return out
 
 
 def measure_flags(measure, system):

@@ -44,7 +44,8 @@ def relaxation_times(system: System) -> np.ndarray:
         \\qquad \\omega_{ij} = \\pi\\sigma_{ij}^2 n_j\\chi_{ij}\\sqrt{8T(1/m_i+1/m_j)/\\pi},
 
     the rate at which collisions with species *j* (:math:`\\omega_{ij}` per particle of
-    *i*, equilibrium at :math:`T(0)`) randomise the velocity of an *i* particle: each
+    *i*, equilibrium at :math:`T(0)`; d = 2: :math:`\\omega_{ij} = 2\\sigma_{ij}n_j\\chi_{ij}\\langle g\\rangle`,
+    :meth:`esmc.state.System.pair_frequencies`) randomise the velocity of an *i* particle: each
     transfers a fraction :math:`2\\mu_{ij}\\mu_{ji}` of the pair's relative kinetic energy.
     For one species :math:`\\nu\\tau = 1` (dilute); for a heavy species among light ones
     it grows as :math:`m_i/m_j` (:math:`\\nu\\tau \\approx 23` for the heavy species at
@@ -52,7 +53,7 @@ def relaxation_times(system: System) -> np.ndarray:
     """
     m = system.masses
     inv = 1.0 / m[:, None] + 1.0 / m[None, :]
-    omega = system.pair[:, :, PR_RATE] / 4.0 * np.sqrt(8.0 * system.T0 * inv / np.pi)
+    omega = system.pair_frequencies(system.T0, inv)
     rate = 2.0 * system.pair[:, :, PR_MUIJ] * system.pair[:, :, PR_MUJI] * omega
     return 1.0 / rate.sum(axis=1)
 
@@ -62,12 +63,13 @@ def collision_fractions(system: System, h: float, gamma=None) -> np.ndarray:
 
     :math:`\\omega_i\\Delta t`, :math:`\\omega_i = \\sum_j \\pi\\sigma_{ij}^2n_j\\chi_{ij}
     \\sqrt{8T(\\gamma_i/m_i+\\gamma_j/m_j)/\\pi}` for Maxwellians at the partial temperatures
-    :math:`T_i = \\gamma_iT` (default :math:`\\gamma_i = 1`), with :math:`\\nu(T)\\Delta t = h`.
+    :math:`T_i = \\gamma_iT` (default :math:`\\gamma_i = 1`), with :math:`\\nu(T)\\Delta t = h`
+    (d = 2: the disk frequencies of :meth:`esmc.state.System.pair_frequencies`).
     """
     g = np.ones(system.s) if gamma is None else np.asarray(gamma, float)
     m = system.masses
     v = g[:, None] / m[:, None] + g[None, :] / m[None, :]
-    omega = np.sum(system.pair[:, :, PR_RATE] / 4.0 * np.sqrt(8.0 * system.T0 * v / np.pi), axis=1)
+    omega = np.sum(system.pair_frequencies(system.T0, v), axis=1)
     return omega * h  # nu(T0) = 1: dt = h at T0, and omega and nu both scale with sqrt(T)
 
 
@@ -91,7 +93,8 @@ def measured_fraction(system: System, state, h: float) -> float:
     T_all = None
     for r in range(state.U.shape[0]):
         lam, gam = float(state.st[r, ST_LAM]), float(state.st[r, ST_GAM])
-        v = np.array([species_v2(state.sums[r, i], lam, gam) for i in range(system.s)]) / (3.0 * system.counts)
+        v = np.array([species_v2(state.sums[r, i], lam, gam) for i in range(system.s)]) / (
+            float(system.dimension) * system.counts)
         T_i = system.masses * v
         T = float(np.sum(system.counts * T_i) / system.N)
         if not (T > 0 and np.all(np.isfinite(T_i))):
@@ -102,7 +105,13 @@ def measured_fraction(system: System, state, h: float) -> float:
 
 
 def stationary_gamma(mixture):
-    """The theory's temperature ratios of the homogeneous state (None if unavailable)."""
+    """The theory's temperature ratios of the homogeneous state (None if unavailable).
+
+    Used only to check the time step (:func:`esmc.planner.plan`: the collision fraction at the
+    stationary :math:`T_i/T` as well as at equal temperatures).  Without it (no theory, no
+    solution, or no two-dimensional theory for disks) the check is made at equal temperatures
+    alone, and the run loop checks again at the partial temperatures reached.
+    """
     try:
         import granvisc
 

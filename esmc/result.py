@@ -63,11 +63,13 @@ class SimulationResult:
         :math:`\\gamma_i = T_i/T` [-].
     c, c_stderr : ndarray (s,) or None
         Fourth cumulants :math:`c_i = 2(\\langle V^4\\rangle_i/[15(T_i/m_i)^2]-1)` (the theory's
-        convention, (43)) [-]; ``None`` when not measured.
+        convention, (43)) [-]; ``None`` when not measured.  In d dimensions the Maxwellian
+        :math:`\\langle V^4\\rangle = d(d+2)(T_i/m_i)^2` replaces the 15 (disks: 8), so that
+        :math:`c_i` is twice the usual :math:`a_2` in any dimension.
     zeta, zeta_stderr : float or None
         :math:`\\zeta^* = \\zeta/\\nu` (23) [-]; ``None`` when not measured (``measure=``).
     pressure, pressure_stderr : float or None
-        :math:`p^* = \\mathrm{tr}(P^k+P^c)/(3nT)` [-]; ``None`` when not measured.
+        :math:`p^* = \\mathrm{tr}(P^k+P^c)/(dnT)` [-] (d = 3, or 2 for disks); ``None`` when not measured.
     pressure_kinetic, pressure_collisional : float or None
         Its parts [-]; ``None`` when not measured.
     collisions_per_particle : float
@@ -174,7 +176,7 @@ def jsonable(v):
 
 def window_averages(state, system, bin_width: float, burn_in: float):
     """Time series of ``state`` and the per-replica averages over the measurement window: ``(series, averages)``."""
-    ts = timeseries(state.series, system.s)
+    ts = timeseries(state.series, system.s, system.dimension)
     return ts, replica_averages(ts, window_mask(ts["s"], bin_width, burn_in))
 
 

@@ -11,6 +11,14 @@ is the initial :math:`1/\\nu` and the shear rate equals the initial :math:`a^*`.
 reported number is reduced ((60)-(64): :math:`\\eta^* = \\nu\\eta/nT`, :math:`P^* = P/nT`,
 :math:`a^*=a/\\nu`, :math:`\\zeta^*=\\zeta/\\nu`) and does not depend on these choices.
 
+Hard disks.  A mixture with ``dimension = 2`` (:class:`granvisc.Mixture`; 3 for an object without the
+attribute) is simulated in the plane: velocities and collision directions in x-y (the arrays keep a
+third component, zero throughout), :math:`\\phi` the area fraction,
+:math:`n = \\phi/(v_d\\sum_ix_i\\sigma_i^d)` with :math:`v_2 = \\pi/4`, collision rates
+:math:`\\propto n_j\\sigma_{ij}^{d-1}\\chi_{ij}`, and the reduced units of the contract,
+:math:`\\nu = \\sqrt\\pi n\\sigma_{ab}^{d-1}v_0` ((61) with :math:`\\sigma^2\\to\\sigma^{d-1}`),
+:math:`T = \\sum mV^2/(dN)`.
+
 The Boltzmann limit :math:`\\phi = 0`: the Enskog collision operator becomes the
 Boltzmann one, :math:`\\chi_{ij} = 1` and no collisional transfer (the shift
 :math:`a\\sigma_{ij}\\hat\\sigma_y` and (70) are :math:`O(n\\sigma^3)` in reduced units).  The
@@ -27,16 +35,34 @@ import numpy as np
 
 from . import collide as _collide
 from ._numba import pjit, prange
-from .advance import CF_A, CF_CREB, CF_GREB, CF_H, CF_LREB, CF_MEAS, CF_NTOT, CF_NUC, CF_T0, CF_THERMO, NCF
+from .advance import CF_A, CF_CREB, CF_DIM, CF_GREB, CF_H, CF_LREB, CF_MEAS, CF_NTOT, CF_NUC, CF_T0, CF_THERMO, NCF
 from .advance import IS_STEP, NIST, NST, ST_LAM
 from .collide import NPAIR, PR_DISS, PR_ELL, PR_MRED, PR_MUIJ, PR_MUJI, PR_OPA, PR_RATE, PR_W0
 from .measure import MEAS_ALL, NSUM, n_series, recompute_sums
 from .rng import normal_pair, seed_state
 
-__all__ = ["EsmcWarning", "System", "State", "build_system", "new_state", "particle_counts"]
+__all__ = ["EsmcWarning", "System", "State", "build_system", "new_state", "particle_counts", "DIMENSIONS",
+           "BALL_VOLUME", "SPHERE_AREA", "mixture_dimension"]
 
 #: Below this many particles of a species per replica a warning is issued.
 FEW_PARTICLES = 50
+
+#: The dimensions the simulation runs in: hard disks (2) and hard spheres (3).
+DIMENSIONS = (2, 3)
+#: Volume of a ball of unit diameter, :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]`: the solid fraction is
+#: :math:`\\phi = n v_d\\sum_i x_i\\sigma_i^d`.
+BALL_VOLUME = {3: np.pi / 6.0, 2: np.pi / 4.0}
+#: Full solid angle :math:`S_d = 2\\pi^{d/2}/\\Gamma(d/2)` (``PR_RATE`` of :mod:`esmc.collide` is
+#: :math:`S_d\\sigma_{ij}^{d-1}n_j\\chi_{ij}`: the candidates' directions are uniform on the whole sphere).
+SPHERE_AREA = {3: 4.0 * np.pi, 2: 2.0 * np.pi}
+
+
+def mixture_dimension(mixture) -> int:
+    """The dimension of ``mixture``: its ``dimension`` attribute (3 if it has none), checked to be 2 or 3."""
+    d = getattr(mixture, "dimension", 3)
+    if isinstance(d, (bool, np.bool_)) or not isinstance(d, (int, np.integer)) or int(d) not in DIMENSIONS:
+        raise ValueError(f"the simulation runs in dimension 2 (disks) or 3 (spheres); the mixture has dimension {d!r}")
+    return int(d)
 
 
 class EsmcWarning(UserWarning):
@@ -64,17 +90,20 @@ class System:
     requested_fractions : ndarray (s,)
         The mixture's :math:`x_i` [-].
     n : float
-        Number density in :math:`\\sigma_{ab}^{-3}` used for the rates (nominal at phi = 0).
+        Number density in :math:`\\sigma_{ab}^{-d}` used for the rates (nominal at phi = 0).
     nu_coef : float
-        :math:`\\nu(T) = \\mathtt{nu\\_coef}\\sqrt T` (61) in simulation units.
+        :math:`\\nu(T) = \\mathtt{nu\\_coef}\\sqrt T` (61), :math:`\\nu = \\sqrt\\pi n\\sigma_{ab}^{d-1}v_0`,
+        in simulation units.
     T0 : float
         Initial temperature (:math:`\\nu(T_0) = 1`).
     chi, alpha, sigma : ndarray (s, s)
         :math:`\\chi_{ij}` (from granvisc), :math:`\\alpha_{ij}`, :math:`\\sigma_{ij}/\\sigma_{ab}`.
     phi : float
-        Solid fraction.
+        Solid fraction (d = 2: area fraction).
     reference : tuple
         The mixture's reference pair (a, b).
+    dimension : int
+        3 (hard spheres) or 2 (hard disks: planar velocities and collisions).
     """
 
     s: int
@@ -92,24 +121,43 @@ class System:
     sigma: np.ndarray
     phi: float
     reference: tuple
+    dimension: int = 3
 
     @property
     def N(self) -> int:
         """Particles per replica."""
         return int(self.counts.sum())
 
+    def pair_frequencies(self, T, inv):
+        """Collision frequency :math:`\\omega_{ij}` of a particle of *i* with those of *j* [1/time], shape (s, s).
+
+        For Maxwellian velocities whose relative velocity has the variance :math:`T\\,\\mathtt{inv}` per
+        component (``inv`` :math:`= 1/m_i + 1/m_j` at equal temperatures, :math:`\\gamma_i/m_i + \\gamma_j/m_j`
+        at the partial ones):
+
+        * d = 3: :math:`\\omega_{ij} = \\pi\\sigma_{ij}^2 n_j\\chi_{ij}\\langle g\\rangle`,
+          :math:`\\langle g\\rangle = \\sqrt{8T\\,\\mathtt{inv}/\\pi}`;
+        * d = 2: :math:`\\omega_{ij} = 2\\sigma_{ij} n_j\\chi_{ij}\\langle g\\rangle`,
+          :math:`\\langle g\\rangle = \\sqrt{\\pi T\\,\\mathtt{inv}/2}` (Rayleigh),
+
+        i.e. ``PR_RATE`` times the mean of :math:`\\Theta(g\\cdot\\hat\\sigma)|\\hat g\\cdot\\hat\\sigma|` over the
+        directions (1/4 on the sphere, :math:`1/\\pi` on the circle) times :math:`\\langle g\\rangle`.
+        """
+        if self.dimension == 3:
+            return self.pair[:, :, PR_RATE] / 4.0 * np.sqrt(8.0 * T * inv / np.pi)
+        return self.pair[:, :, PR_RATE] / np.pi * np.sqrt(0.5 * np.pi * T * inv)
+
     def collision_frequency(self, T=None):
         """Equilibrium collision frequency per particle of each species [1/time], shape (s,).
 
-        :math:`\\omega_i = \\sum_j \\pi\\sigma_{ij}^2 n_j\\chi_{ij}\\langle g\\rangle_{ij}`,
+        :math:`\\omega_i = \\sum_j \\omega_{ij}` (:meth:`pair_frequencies` at equal temperatures), d = 3:
+        :math:`\\sum_j \\pi\\sigma_{ij}^2 n_j\\chi_{ij}\\langle g\\rangle_{ij}`,
         :math:`\\langle g\\rangle_{ij} = \\sqrt{8T(1/m_i+1/m_j)/\\pi}`.
         """
         T = self.T0 if T is None else T
         m = self.masses
         inv = 1.0 / m[:, None] + 1.0 / m[None, :]
-        gbar = np.sqrt(8.0 * T * inv / np.pi)
-        rate = self.pair[:, :, PR_RATE] / 4.0  # pi sigma^2 n_j chi
-        return np.sum(rate * gbar, axis=1)
+        return np.sum(self.pair_frequencies(T, inv), axis=1)
 
 
 def particle_counts(fractions, N):
@@ -155,6 +203,7 @@ def build_system(mixture, particles: int) -> System:
     if 0.0 < phi < MIN_PHI:
         raise ValueError(f"phi = {phi:g}: the simulation needs phi = 0 (the Boltzmann limit) or phi >= {MIN_PHI:g} "
                          "(its time unit, the collision time, would overflow)")
+    dim = mixture_dimension(mixture)
     alpha = np.asarray(mixture.alpha_ij, dtype=float).reshape(s, s)
     chi = np.asarray(mixture.chi, dtype=float).reshape(s, s)
     a_ref, b_ref = mixture.reference
@@ -191,14 +240,15 @@ def build_system(mixture, particles: int) -> System:
     sig_d = d_all / (0.5 * (d_all[a_ref] + d_all[b_ref]))
     sigma = 0.5 * (sig_d[:, None] + sig_d[None, :])
     dilute = phi == 0.0
-    # number density in sigma_ab^-3: n = phi / ((pi/6) sum_i x_i sigma_i^3); nominal at phi = 0
-    n = (1.0 if dilute else phi) / (np.pi / 6.0 * np.sum(xs * sig_d**3))
+    # number density in sigma_ab^-d: n = phi / (v_d sum_i x_i sigma_i^d), v_3 = pi/6, v_2 = pi/4; nominal at phi = 0
+    n = (1.0 if dilute else phi) / (BALL_VOLUME[dim] * np.sum(xs * sig_d**dim))
     nj = n * xs
     mij = m[:, None] * m[None, :] / (m[:, None] + m[None, :])
 
     pair = np.zeros((s, s, NPAIR))
     pair[:, :, PR_ELL] = 0.0 if dilute else sigma
-    pair[:, :, PR_RATE] = 4.0 * np.pi * sigma**2 * nj[None, :] * chi
+    # S_d sigma_ij^(d-1) n_j chi_ij: 4 pi sigma_ij^2 n_j chi_ij (spheres), 2 pi sigma_ij n_j chi_ij (disks)
+    pair[:, :, PR_RATE] = SPHERE_AREA[dim] * sigma ** (dim - 1) * nj[None, :] * chi
     pair[:, :, PR_MUJI] = m[None, :] / (m[:, None] + m[None, :])
     pair[:, :, PR_MUIJ] = m[:, None] / (m[:, None] + m[None, :])
     pair[:, :, PR_OPA] = 1.0 + alpha
@@ -207,13 +257,13 @@ def build_system(mixture, particles: int) -> System:
     # initial bounds: BOUND_SIGMAS thermal standard deviations at T(0), read here at each call
     pair[:, :, PR_W0] = _collide.BOUND_SIGMAS * np.sqrt(1.0 / m[:, None] + 1.0 / m[None, :])
 
-    # (61): nu = sqrt(pi) n sigma_ab^2 v0, v0 = sqrt(2 T (1/m_a + 1/m_b)); sigma_ab = 1 here
+    # (61): nu = sqrt(pi) n sigma_ab^(d-1) v0, v0 = sqrt(2 T (1/m_a + 1/m_b)); sigma_ab = 1 here
     nu_coef = float(np.sqrt(np.pi) * n * np.sqrt(2.0 * (1.0 / m[a_ref] + 1.0 / m[b_ref])))
     T0 = 1.0 / nu_coef**2
     return System(
         s=s, counts=counts, off=off, masses=m, pair=pair, fractions=xs, requested_fractions=x,
         n=float(n), nu_coef=nu_coef, T0=float(T0), chi=chi, alpha=alpha, sigma=sigma, phi=phi,
-        reference=(int(a_ref), int(b_ref)),
+        reference=(int(a_ref), int(b_ref)), dimension=dim,
     )
 
 
@@ -262,8 +312,11 @@ class State:
 
 
 @pjit
-def _init_replicas(U, off, masses, T0, rng, seed, first_replica, sums):
-    """Seed each replica's stream and draw the initial Maxwellian (66) with zero momentum per species."""
+def _init_replicas(U, off, masses, T0, rng, seed, first_replica, sums, dim):
+    """Seed each replica's stream and draw the initial Maxwellian (66) with zero momentum per species.
+
+    ``dim = 2``: planar velocities (one normal pair per particle, :math:`U_z = 0`); ``dim = 3`` draws
+    two pairs per particle and uses three of the numbers, as it always did."""
     R = U.shape[0]
     s = masses.shape[0]
     for r in prange(R):
@@ -275,10 +328,13 @@ def _init_replicas(U, off, masses, T0, rng, seed, first_replica, sums):
             hi = off[i + 1]
             for k in range(lo, hi):
                 z1, z2 = normal_pair(rng[r])
-                z3, _z4 = normal_pair(rng[r])
                 Ur[k, 0] = sd * z1
                 Ur[k, 1] = sd * z2
-                Ur[k, 2] = sd * z3
+                if dim == 2:
+                    Ur[k, 2] = 0.0
+                else:
+                    z3, _z4 = normal_pair(rng[r])
+                    Ur[k, 2] = sd * z3
             # (66): subtract the species' mean velocity N_i^-1 sum_k V_k(0)
             for c in range(3):
                 mean = 0.0
@@ -306,6 +362,7 @@ def make_config(system: System, shear: float, h: float, thermostat: bool = True,
     cfg[CF_T0] = system.T0
     cfg[CF_THERMO] = 1.0 if thermostat else 0.0
     cfg[CF_MEAS] = float(int(measure))
+    cfg[CF_DIM] = float(system.dimension)
     return cfg
 
 
@@ -317,7 +374,8 @@ def new_state(system: System, replicas: int, seed: int, nbins: int, first_replic
     U = np.zeros((R, N, 3))
     rng = np.zeros((R, 4), dtype=np.uint64)
     sums = np.zeros((R, s, NSUM))
-    _init_replicas(U, system.off, system.masses, system.T0, rng, np.uint64(seed), first_replica, sums)
+    _init_replicas(U, system.off, system.masses, system.T0, rng, np.uint64(seed), first_replica, sums,
+                   system.dimension)
     st = np.zeros((R, NST))
     st[:, ST_LAM] = 1.0
     ist = np.zeros((R, NIST), dtype=np.int64)

@@ -72,7 +72,8 @@ __all__ = ["esmc_sweep", "SETTINGS", "MIXTURE_KEYS", "point_key", "point_keys", 
            "derive_seed", "SweepPlan", "plan_sweep", "run_plan", "write_table"]
 
 #: Mixture arguments a point may give (granvisc.Mixture).
-MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "contact")
+MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "contact",
+                "dimension")
 #: Simulation settings (esmc.simulate's arguments); the first six may differ between points.
 SETTINGS = ("shear", "particles", "replicas", "duration", "burn_in", "h", "estimator", "thermostat", "bins", "measure")
 PER_POINT = ("shear", "particles", "replicas", "duration", "burn_in", "h")
@@ -288,6 +289,9 @@ def assemble(points_info, store, *, sweep_seed, theory=True) -> tuple[dict, list
         else:
             for k in ("mass_ratio", "size_ratio", "x1"):  # granvisc.Mixture's values where a point gives none
                 row[k] = float(mix_kw.get(k, _gdefaults.SHORTHAND[k]))
+        dim = getattr(mixture, "dimension", 3)
+        if dim != 3:  # a column for disks only: the tables of 3-d sweeps are unchanged
+            row["dimension"] = int(dim)
         row["phi"] = float(np.asarray(mixture.phi).reshape(-1)[0])
         row["alpha"] = float(mix_kw["alpha"]) if "alpha" in mix_kw else float("nan")
         p = res.params
