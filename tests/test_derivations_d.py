@@ -500,3 +500,47 @@ def test_inelastic_disk_pressure(alpha):
     """p/(nT) = 1 + (1 + alpha) phi chi for inelastic disks (Jenkins & Richman, Phys. Fluids 28, 3485 (1985))."""
     c = M.cumulant(alpha)
     assert M.reduced_viscosity(alpha, 0.25, 1.7, 0.0, c)[3] == pytest.approx(1 + (1 + alpha) * 0.25 * 1.7, rel=1e-14)
+
+
+# ------------------------------------------------------------------------------ symbolic d
+@pytest.mark.sympy
+@pytest.mark.parametrize("dim", [2, 3, pytest.param(4, marks=pytest.mark.slow)])
+def test_symbolic_d_route_equals_the_component_engine(dim):
+    """Every first-Sonine pair core derived once for symbolic d (scalar invariants, derivations.symbolic_d)
+    equals the component engine (which generates pairs*.py / fast*.py) exactly at d = 2, 3 (and 4)."""
+    import sympy as sp
+
+    from derivations import symbolic_d as S
+
+    sym, eng = S.symbolic_results(), S.engine_results(dim)
+    assert sorted(sym) == sorted(eng)
+    for name in sym:
+        assert len(sym[name]) == len(eng[name])
+        for k, (a, b) in enumerate(zip(sym[name], eng[name])):
+            assert sp.simplify(S.at(a, dim) - b) == 0, (dim, name, k)
+    # not vacuous: the cores are nonzero
+    assert sp.simplify(S.at(sym["tau_first_slot_pair"][0], dim)) != 0
+
+
+@pytest.mark.sympy
+def test_symbolic_d_one_species_identities():
+    """Dilute, one species, first Sonine, free cooling, for symbolic d: the derived c/2, zeta*, eta* are
+    identically the literature forms (a_2 of van Noije & Ernst 1998; zeta*, nu*_eta of Brey, Dufty, Kim &
+    Santos 1998, converted to the library's units), and p* = 1 + 2^{d-2}(1+alpha) phi chi."""
+    import sympy as sp
+
+    from derivations import symbolic_d as S
+
+    cval, zeta, eta, p, (phi, chi, kappa, c) = S.monodisperse()
+    d, al = S.d, S.alpha
+    a2 = 16 * (1 - al) * (1 - 2 * al**2) / (9 + 24 * d - al * (41 - 8 * d) + 30 * (1 - al) * al**2)
+    assert sp.simplify(cval / 2 - a2) == 0
+    e0 = (d + 2) * sp.gamma(d / 2) / (4 * sp.pi ** ((d - 2) / 2))  # eta_0 in nu eta/(nT)
+    z_lit = (d + 2) / (4 * d) * (1 - al**2) * (1 + sp.Rational(3, 16) * c / 2)  # zeta/nu_0, a_2 = c/2
+    nu_eta = sp.Rational(3, 4) / d * (1 - al + 2 * d / 3) * (1 + al) * (1 - c / 2 / 32)
+    assert sp.simplify(sp.gammasimp(zeta.subs(chi, 1) - z_lit / e0)) == 0
+    assert sp.simplify(sp.gammasimp(eta.subs({phi: 0, chi: 1, kappa: 0}) - e0 / (nu_eta - z_lit / 2))) == 0
+    assert sp.simplify(sp.gammasimp(p - 1 - 2 ** (d - 2) * (1 + al) * phi * chi)) == 0
+    # dense elastic disks: Gass's Enskog viscosity (see test_dense_elastic_disks_gass)
+    gass = e0.subs(d, 2) * (1 / chi + 2 * phi + (1 + 8 / sp.pi) * chi * phi**2)
+    assert sp.simplify(sp.gammasimp(S.at(eta.subs({al: 1, c: 0, kappa: 0}) / S.PREFACTOR, 2) - gass)) == 0
