@@ -319,15 +319,17 @@ def _dilute_elastic(particles, replicas, duration):
 
 
 def test_dilute_elastic_disks_viscosity_smoke_check():
-    """A smoke check: 4 stderr is ~12 % here, which cannot tell 1 from 1.022 (the slow version can),
-    but does catch a wrong unit (the 3-d nu, 5/8, a factor 2 in the rate)."""
+    """A smoke check: 4 stderr is ~10 % here (measured 0.995 +- 0.024), which cannot tell 1 from 1.022 (the
+    slow version can), but does catch a wrong unit (the 3-d nu, 5/8, a factor 2 in the rate)."""
     _dilute_elastic(particles=4000, replicas=16, duration=40.0)
 
 
 @pytest.mark.slow
 def test_dilute_elastic_disks_viscosity_is_gass_not_first_sonine_slow():
-    """Enough statistics that 4 stderr is below 2 %: the run then also rules out the first Sonine value 1."""
-    r = _dilute_elastic(particles=10000, replicas=320, duration=40.0)
+    """Enough statistics that 4 stderr is below 2 %: the run then also rules out the first Sonine value 1.
+    Measured (seed 2026, ~1 min on 2 busy cores): 1.0211 +- 0.0027 against Gass's 1.0219, 7.8 standard
+    errors above 1."""
+    r = _dilute_elastic(particles=10000, replicas=640, duration=40.0)
     assert K * r.eta_stderr < 0.02 * r.eta
     assert abs(r.eta - ETA_FIRST_SONINE) > K * r.eta_stderr
 
