@@ -45,6 +45,11 @@ NAMES = {
 }
 
 
+def _sigma(k):
+    """``sigma_ij^k`` as written in the docstrings (``sigma_ij`` for k = 1)."""
+    return "sigma_ij" if k == 1 else f"sigma_ij^{k}"
+
+
 def _dimension_note(d, fns, monodisperse=False):
     """Append to each docstring what changes in d != 3 (d = 3: nothing, the text stays as it was)."""
     if d == 3:
@@ -192,16 +197,16 @@ def pair_functions(d=3):
             "cooling_rate_pair",
             PAIR_ARGS,
             H.cooling_rate_pair(d),
-            f"Pair term of the partial cooling rate zeta_i per n_j sigma_ij^{d - 1} chi_ij.\n\n"
-            f"    zeta_i = sum_j n_j sigma_ij^{d - 1} chi_ij [z0 + z_i c_i + z_j c_j]; from (35), derived in\n"
+            f"Pair term of the partial cooling rate zeta_i per n_j {_sigma(d - 1)} chi_ij.\n\n"
+            f"    zeta_i = sum_j n_j {_sigma(d - 1)} chi_ij [z0 + z_i c_i + z_j c_j]; from (35), derived in\n"
             f"    derivations.homogeneous.cooling_rate_pair.\n{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
         ),
         Function(
             "cumulant_equation_pair",
             PAIR_ARGS,
             H.cumulant_equation_pair(d),
-            f"Pair term of the cumulant equation of species i per n_j sigma_ij^{d - 1} chi_ij.\n\n"
-            f"    0 = sum_j n_j sigma_ij^{d - 1} chi_ij [e0 + e_i c_i + e_j c_j]; the fourth moment of (35),\n"
+            f"Pair term of the cumulant equation of species i per n_j {_sigma(d - 1)} chi_ij.\n\n"
+            f"    0 = sum_j n_j {_sigma(d - 1)} chi_ij [e0 + e_i c_i + e_j c_j]; the fourth moment of (35),\n"
             f"    linearised (derivations.homogeneous.cumulant_equation_pair).\n{PAIR_ARG_DOC}\n\n"
             f"    Returns\n    -------\n    {triple}",
         ),
@@ -209,27 +214,27 @@ def pair_functions(d=3):
             "tau_first_slot_pair",
             PAIR_ARGS,
             V.tau_first_slot_pair(d),
-            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[h_i, f_j] per n_j sigma_ij^{d - 1} chi_ij (part of tau_ii, (47), (C7)).\n"
+            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[h_i, f_j] per n_j {_sigma(d - 1)} chi_ij (part of tau_ii, (47), (C7)).\n"
             f"{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
         ),
         Function(
             "tau_second_slot_pair",
             PAIR_ARGS,
             V.tau_second_slot_pair(d),
-            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[f_i, h_j] per n_j sigma_ij^{d - 1} chi_ij (tau_ij (48), (C8); for\n"
+            f"-1/(n_i T_i^2) int m_i V_x V_y J_ij[f_i, h_j] per n_j {_sigma(d - 1)} chi_ij (tau_ij (48), (C8); for\n"
             f"    j = i the rest of the self part of tau_ii).\n{PAIR_ARG_DOC}\n\n    Returns\n    -------\n    {triple}",
         ),
         Function(
             "lambda_pair",
             PAIR_ARGS,
             (lam[0],),
-            f"T_i * Lambda~_ij per n_j sigma_ij^{d} chi_ij ((49), (C6)); independent of the cumulants.\n{PAIR_ARG_DOC}",
+            f"T_i * Lambda~_ij per n_j {_sigma(d)} chi_ij ((49), (C6)); independent of the cumulants.\n{PAIR_ARG_DOC}",
         ),
         Function(
             "pressure_pair",
             PAIR_ARGS,
             (pres[0],),
-            f"Collisional pressure of the pair per m_i mu_ji (1+alpha_ij) chi_ij sigma_ij^{d} n_i n_j ((22), (36)).\n"
+            f"Collisional pressure of the pair per m_i mu_ji (1+alpha_ij) chi_ij {_sigma(d)} n_i n_j ((22), (36)).\n"
             f"{PAIR_ARG_DOC}",
         ),
         Function(
@@ -239,7 +244,7 @@ def pair_functions(d=3):
             f"Pair terms of eta^c from (22) to first order in the shear rate ((42), (50)).\n{PAIR_ARG_DOC}\n\n"
             f"    Returns\n    -------\n"
             f"    (k_i, k_j, bulk0, bulk_i, bulk_j):\n"
-            f"    eta^c = sum_ij chi_ij sigma_ij^{d} (1+alpha_ij) [n_j k_i eta^k_i + n_i k_j eta^k_j\n"
+            f"    eta^c = sum_ij chi_ij {_sigma(d)} (1+alpha_ij) [n_j k_i eta^k_i + n_i k_j eta^k_j\n"
             f"            + m_i mu_ji sigma_ij n_i n_j (bulk0 + bulk_i c_i + bulk_j c_j)]",
         ),
     ]))

@@ -46,7 +46,6 @@ from functools import lru_cache
 import sympy as sp
 from sympy.polys.rings import ring
 
-from . import collision as Cc
 from .gaussian import Bi
 from .symbols import alpha, b1, b2, c1, c2, mu
 
@@ -126,7 +125,6 @@ def integrate(P):
     """
     iA, iC, iP, iN, iK = (R.gens.index(v) for v in (Y2, YG, GA, U, W))
     B, lam = sp.symbols("B lambda", positive=True)
-    total = sp.S.Zero
     groups = {}
     for monom, coeff in P.terms():
         A, C, p, n, K = monom[iA], monom[iC], monom[iP], monom[iN], monom[iK]
@@ -140,6 +138,7 @@ def integrate(P):
             fac += cf * sp.gamma(sp.Rational(nn + 1, 2)) * _gamma_ratio(p) / _gamma_ratio(nn)
         key = (2 * A + C + K, p)
         groups[key] = groups.get(key, 0) + DOMAIN.to_sympy(coeff) * fac
+    total = sp.S.Zero
     for (kb, p), c in groups.items():
         total += c * B ** sp.Rational(kb, 2) * lam ** sp.Rational(-p, 2)
     total = total.subs({Bi: 1 / B}).subs({lam: b1 * b2 / B}).subs({B: b1 + b2})
@@ -299,7 +298,7 @@ def monodisperse():
 
 
 def engine_results(dim):
-    """The component engine's pair cores at an integer dimension, in the order of :data:`CORES`."""
+    """The component engine's pair cores at an integer dimension: {name: (value, d/dc_i, d/dc_j)} (the reference)."""
     from . import homogeneous as H
     from . import viscosity as V
 
@@ -317,6 +316,7 @@ def engine_results(dim):
 
 
 def symbolic_results():
+    """The symbolic-d pair cores (per :data:`PREFACTOR`), keyed as :func:`engine_results`."""
     ec = collisional_viscosity_pair()
     return {
         "cooling_rate_pair": cooling_rate_pair(),
@@ -329,5 +329,3 @@ def symbolic_results():
         "eta_i": ec["eta_i"], "eta_j": ec["eta_j"], "bulk": ec["bulk"],
     }
 
-
-_ = Cc  # the component engine is the reference of the tests (engine_results)
