@@ -247,6 +247,12 @@ def pressure_pair():
 
 
 @lru_cache(maxsize=None)
+def contact_average_pair():
+    """:func:`derivations.viscosity.contact_average_pair` (C9) for symbolic d, per :data:`PREFACTOR`."""
+    return _triple(GA * SONINE_PAIR, 1)
+
+
+@lru_cache(maxsize=None)
 def collisional_viscosity_pair():
     """:func:`derivations.viscosity.collisional_viscosity_pair` for symbolic d, per :data:`PREFACTOR`."""
     w = SG**2
@@ -311,6 +317,7 @@ def engine_results(dim):
         "tau_second_slot_pair": V.tau_second_slot_pair(dim),
         "lambda_pair": V.lambda_pair(dim),
         "pressure_pair": V.pressure_pair(dim),
+        "contact_average_pair": V.contact_average_pair(dim),
         "eta_i": ec["eta_i"], "eta_j": ec["eta_j"], "bulk": ec["bulk"],
     }
 
@@ -326,6 +333,7 @@ def symbolic_results():
         "tau_second_slot_pair": tau_second_slot_pair(),
         "lambda_pair": lambda_pair(),
         "pressure_pair": pressure_pair(),
+        "contact_average_pair": contact_average_pair(),
         "eta_i": ec["eta_i"], "eta_j": ec["eta_j"], "bulk": ec["bulk"],
     }
 

@@ -544,3 +544,26 @@ def test_symbolic_d_one_species_identities():
     # dense elastic disks: Gass's Enskog viscosity (see test_dense_elastic_disks_gass)
     gass = e0.subs(d, 2) * (1 / chi + 2 * phi + (1 + 8 / sp.pi) * chi * phi**2)
     assert sp.simplify(sp.gammasimp(S.at(eta.subs({al: 1, c: 0, kappa: 0}) / S.PREFACTOR, 2) - gass)) == 0
+
+
+@pytest.mark.parametrize("b_i,mu_ji", [(0.8, 0.3), (1.7, 0.77)])
+@pytest.mark.parametrize("delta", [1e-3, 1e-7, 1e-11])
+def test_fast_d2_is_stable_near_the_elastic_equal_temperature_limit(b_i, mu_ji, delta):
+    """Near alpha = 1, T_i = T_j the c = 0 cooling and cumulant terms are small differences; the float
+    (delta, D) forms of fast_d2 against the plain derived forms of pairs_d2_mp at 50 digits (the plain
+    float forms of pairs_d2 lose up to 6e-6 relative at delta = 1e-11, 1e-10 at 1e-7; fast_d2 stays at 1e-15)."""
+    with mpmath.workdps(50):
+        # equal temperatures up to a relative offset delta: b_j = (mu_ji/mu_ij) b_i (1 + delta), alpha = 1 - delta;
+        # D = mu_ij b_j - mu_ji b_i from the float inputs exactly (the caller computes it from T_i - T_j)
+        mu_ij = 1 - mpmath.mpf(mu_ji)
+        bj = float(mpmath.mpf(mu_ji) / mu_ij * b_i * (1 + mpmath.mpf(delta)))
+        al = float(1 - mpmath.mpf(delta))
+        D_ = float(mu_ij * bj - mpmath.mpf(mu_ji) * b_i)
+        args = (b_i, bj, mu_ji, al, float(mu_ij), D_, math.sqrt(b_i), math.sqrt(bj), math.sqrt(b_i + bj))
+        got = F.homogeneous_pair(*args)
+        # the exact values at the rounded float inputs (alpha, b_j, D as passed)
+        ex = [mpmath.mpf(v) for v in args[:4]]
+        want = tuple(Q.cooling_rate_pair(*ex)) + tuple(Q.cumulant_equation_pair(*ex))
+        for k in (0, 3):  # z0 and e0, the two that vanish in the limit
+            # the stable form keeps ~15 digits though z0, e0 ~ delta; 1e-13 is 100 roundings
+            assert abs(got[k] - float(want[k])) <= 1e-13 * abs(float(want[k])), (k, got[k], float(want[k]))
