@@ -248,8 +248,12 @@ def pressure_pair():
 
 @lru_cache(maxsize=None)
 def contact_average_pair():
-    """:func:`derivations.viscosity.contact_average_pair` (C9) for symbolic d, per :data:`PREFACTOR`."""
-    return _triple(GA * SONINE_PAIR, 1)
+    """:func:`derivations.viscosity.contact_average_pair` (C9) for symbolic d, per :data:`PREFACTOR`.
+
+    No collision direction here: :func:`integrate` includes :math:`\\int d\\hat\\sigma\\,\\Theta(u) = \\pi^{d/2}/\\Gamma(d/2)`,
+    divided out.
+    """
+    return _triple(GA * SONINE_PAIR, sp.gamma(d / 2) / sp.pi ** (d / 2))
 
 
 @lru_cache(maxsize=None)
