@@ -567,3 +567,45 @@ def test_fast_d2_is_stable_near_the_elastic_equal_temperature_limit(b_i, mu_ji, 
         for k in (0, 3):  # z0 and e0, the two that vanish in the limit
             # the stable form keeps ~15 digits though z0, e0 ~ delta; 1e-13 is 100 roundings
             assert abs(got[k] - float(want[k])) <= 1e-13 * abs(float(want[k])), (k, got[k], float(want[k]))
+
+
+@pytest.mark.sympy
+def test_generated_d2_functions_equal_their_derivations():
+    """Every generated d = 2 float function, at random points, against its derived SymPy expression (30 digits).
+
+    The printers and rewritings (Horner in A, the (delta, D) forms, caller-supplied roots) at d = 2;
+    1e-12 relative is rounding of the float code far from any cancellation.
+    """
+    import importlib
+
+    import sympy as sp
+
+    from derivations import emit_kernel
+    from derivations.symbols import alpha, b1, b2, mu
+
+    rng = np.random.default_rng(15)
+    mods = {"pairs_d2": emit_kernel.pair_functions, "fast_d2": emit_kernel.fast_functions,
+            "monodisperse_d2": emit_kernel.monodisperse_functions}
+    for modname, make in mods.items():
+        gen = importlib.import_module(f"granvisc._generated.{modname}")
+        for fn in make(2):
+            for _ in range(3):
+                vals = {sym: float(rng.uniform(0.2, 3.0)) for sym, _ in fn.args}
+                vals[alpha] = float(rng.uniform(0.3, 0.99))
+                if mu in vals:
+                    vals[mu] = float(rng.uniform(0.1, 0.9))
+                for sym, name in fn.args:
+                    if name == "mu_ij":
+                        vals[sym] = 1 - vals[mu]
+                    if name == "D":
+                        vals[sym] = (1 - vals[mu]) * vals[b2] - vals[mu] * vals[b1]
+                    if name == "kappa":  # xi/zeta: 1 driven, 0 free
+                        vals[sym] = float(rng.choice([0.0, 1.0]))
+                args = [vals[sym] for sym, _ in fn.args]
+                args += [float(sp.sqrt(base.subs(vals)).evalf(30)) for base, _ in fn.roots]
+                got = _as_tuple(getattr(gen, fn.name)(*args))
+                src = fn.source if fn.source is not None else fn.outputs
+                assert len(got) == len(src) == len(gen.OUTPUTS[fn.name])
+                for k, (g, e) in enumerate(zip(got, src)):
+                    want = float(sp.sympify(e).subs(vals).evalf(30))
+                    assert abs(g - want) <= 1e-12 * abs(want) + 1e-14, (modname, fn.name, k, g, want)
