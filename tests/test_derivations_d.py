@@ -609,3 +609,34 @@ def test_generated_d2_functions_equal_their_derivations():
                 for k, (g, e) in enumerate(zip(got, src)):
                     want = float(sp.sympify(e).subs(vals).evalf(30))
                     assert abs(g - want) <= 1e-12 * abs(want) + 1e-14, (modname, fn.name, k, g, want)
+
+
+def _enskog_literature(alpha, phi, chi, d, c):
+    """(eta_k*, eta*) of one dense species, first Sonine, free cooling, in the library's units.
+
+    The d-dimensional Enskog forms (Garzo & Dufty, PRE 59, 5895 (1999) for d = 3; written for any d in
+    Garzo & Montanero, Physica A 313, 336 (2002)), in units of eta_0 with a_2 = c/2:
+    eta_k* = [1 - 2^{d-2}/(d+2) (1+alpha)(1-3alpha) phi chi] / (nu*_eta - zeta*/2),
+    eta* = eta_k* [1 + 2^{d-1}/(d+2) phi chi (1+alpha)] + d/(d+2) gamma*,
+    gamma* = 2^{2d+1}/(pi (d+2)) phi^2 chi (1+alpha)(1 - a_2/16), nu*_eta and zeta* those of
+    _dilute_literature times chi.
+    """
+    a2 = c / 2
+    z = chi * (d + 2) / (4 * d) * (1 - alpha**2) * (1 + 3 * a2 / 16)
+    nu = chi * 3 / (4 * d) * (1 - alpha + 2 * d / 3) * (1 + alpha) * (1 - a2 / 32)
+    ek = (1 - 2 ** (d - 2) / (d + 2) * (1 + alpha) * (1 - 3 * alpha) * phi * chi) / (nu - z / 2)
+    gam = 2 ** (2 * d + 1) / (math.pi * (d + 2)) * phi**2 * chi * (1 + alpha) * (1 - a2 / 16)
+    e = ek * (1 + 2 ** (d - 1) / (d + 2) * phi * chi * (1 + alpha)) + d / (d + 2) * gam
+    e0 = _eta0_in_our_units(d)
+    return e0 * ek, e0 * e
+
+
+@pytest.mark.parametrize("d,mod", [(2, M), (3, M3)])
+@pytest.mark.parametrize("alpha,phi,chi", [(1.0, 0.3, 2.0), (0.8, 0.2, 1.5), (0.5, 0.4, 3.0), (0.2, 0.1, 1.2)])
+def test_dense_one_species_against_the_d_dimensional_enskog_forms(d, mod, alpha, phi, chi):
+    c = mod.cumulant(alpha)
+    got = mod.reduced_viscosity(alpha, phi, chi, 0.0, c)
+    ek, e = _enskog_literature(alpha, phi, chi, d, c)
+    # the same rational functions evaluated two ways: rounding only
+    assert got[1] == pytest.approx(ek, rel=1e-12)
+    assert got[0] == pytest.approx(e, rel=1e-12)
