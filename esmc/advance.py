@@ -12,10 +12,10 @@ A step (Section V, in the paper's order):
 
    The paper takes :math:`\\zeta` "from the temperature drop in the collision stage".
    Under shear that drop also contains the collisional part of the viscous
-   heating, :math:`-\\tfrac{2}{3n}aP^c_{xy}` (each collision in the Lagrangian frame moves
+   heating, :math:`-\\tfrac{2}{3n}aP^c_{xy}` (:math:`-\\tfrac{2}{dn}aP^c_{xy}` in d dimensions; each collision in the Lagrangian frame moves
    momentum across the velocity difference :math:`a\\sigma_{ij}\\hat\\sigma_y`), which is
    not part of :math:`\\zeta` (23) and which the energy balance (63),
-   :math:`\\partial_tT = -\\tfrac{2}{3n}aP_{xy}`, keeps.  Restoring only the
+   :math:`\\partial_tT = -\\tfrac{2}{3n}aP_{xy}` (d = 2: :math:`-\\tfrac1n aP_{xy}`), keeps.  Restoring only the
    dissipation makes (63) hold exactly; the two choices differ at
    :math:`O(a^{*2})`, which does not enter :math:`\\eta^*`.  At :math:`a = 0` they coincide.
 5. measurements into the time-series bin (O(s) per step, :mod:`esmc.measure`);

@@ -47,7 +47,8 @@ def relaxation_times(system: System) -> np.ndarray:
     *i*, equilibrium at :math:`T(0)`; d = 2: :math:`\\omega_{ij} = 2\\sigma_{ij}n_j\\chi_{ij}\\langle g\\rangle`,
     :meth:`esmc.state.System.pair_frequencies`) randomise the velocity of an *i* particle: each
     transfers a fraction :math:`2\\mu_{ij}\\mu_{ji}` of the pair's relative kinetic energy.
-    For one species :math:`\\nu\\tau = 1` (dilute); for a heavy species among light ones
+    For one species :math:`\\nu\\tau = 1` (dilute spheres; 2 for dilute disks, which collide once per
+    :math:`1/\\nu` where spheres collide twice); for a heavy species among light ones
     it grows as :math:`m_i/m_j` (:math:`\\nu\\tau \\approx 23` for the heavy species at
     :math:`m_1/m_2 = 10^3`, :math:`\\phi = 0.2`), and the initial transient of its stress lasts that long.
     """

@@ -252,6 +252,14 @@ def test_equilibrium_pressure_is_the_2d_virial(kw):
     assert abs(r.pressure_kinetic - 1.0) < 1e-12
     assert np.all(r.series["pressure_tensor_kinetic"][..., 2] == 0.0)
     assert np.all(r.series["pressure_tensor_collisional"][..., 2] == 0.0)
+    # isotropy of the collision directions: the trace does not see their distribution on the circle (the
+    # velocities are isotropic), the diagonal elements do: P^c_xx = P^c_yy and P^c_xy = 0 (a density of
+    # directions 1 + eps cos 2t would give P^c_xx - P^c_yy = eps p^c); per-replica window means, K stderr
+    ts = r.series
+    window = ts["s"] - (ts["s"][1] - ts["s"][0]) >= 1.0 - 1e-9
+    pc = ts["pressure_tensor_collisional"][:, window].mean(axis=1)
+    for what, v in (("P^c_xx - P^c_yy", pc[:, 0] - pc[:, 1]), ("P^c_xy", pc[:, 3])):
+        _close(v.mean(), v.std(ddof=1) / np.sqrt(v.size), 0.0, 0.0, f"{what} disks {kw}")
     lit = r.replica_values["pressure_collisional_accepted"] + 1.0
     _close(lit.mean(), lit.std(ddof=1) / np.sqrt(lit.size), want, delta, f"p* disks from literal (70) {kw}")
     # elastic equilibrium is Maxwellian: c_i = 0 with the 2-d normalisation <V^4> = 8 (T_i/m_i)^2 (the 3-d
