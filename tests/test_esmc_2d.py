@@ -357,3 +357,22 @@ def test_run_record_names_the_dimension_of_disks_only():
     # n = phi / (pi/4) for sigma = 1; nu(T0) = sqrt(pi) n v0(T0) = 1
     assert abs(system.n - 0.1 / (np.pi / 4)) < 1e-15
     assert abs(np.sqrt(np.pi) * system.n * 2.0 * np.sqrt(system.T0) - 1.0) < 1e-14
+
+
+def test_sweep_points_take_the_dimension_flag_and_keys_tell_disks_from_spheres():
+    """``esmc sweep --dimension 2``: every point is a disk mixture, and its key (hence its seed and its
+    stored blocks) differs from the same point's for spheres."""
+    import argparse
+
+    from esmc.sweep import DEFAULT_SETTINGS, point_keys, spec_points
+
+    flags = argparse.Namespace(mass_ratio=2.0, size_ratio=None, x1=0.5, masses=None, diameters=None, fractions=None,
+                               phi=None, alpha=0.9, dimension=2)
+    points = spec_points({}, flags, ["phi=0.1,0.2"])
+    assert [p["dimension"] for p in points] == [2, 2]
+    spheres = [{k: v for k, v in p.items() if k != "dimension"} for p in points]
+    settings = {**DEFAULT_SETTINGS, "particles": 2000, "replicas": 4}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EsmcWarning)
+        k2, k3 = point_keys(points, settings), point_keys(spheres, settings)
+    assert len(set(k2 + k3)) == 4
