@@ -59,6 +59,20 @@ form: the y-Gaussian moment at fixed :math:`\\hat g`, :math:`\\hat\\sigma` (a po
 :math:`T_{pq} = \\sum_{r\\le p,s\\le q}S_{p,r}S_{q,s}E_{rs}`, which keeps the expansion small
 (the largest product at N = 6 has a few thousand terms).
 
+**Dimension d.**  Every function takes the dimension ``d`` (default 3; the code is generated
+for d = 3 and d = 2, :data:`DIMENSIONS`).  What depends on it: the Sonine index
+:math:`5/2\\to d/2+1` (:func:`shear_index`), the projector trace :math:`5\\to(d-1)(d+2)/2`
+(:func:`shear_trace`; the isotropic 1/10 becomes :math:`1/[(d-1)(d+2)]`), the traceless products
+:math:`[V'V']^\\circ:[VV]^\\circ = (V'\\cdot V)^2 - V'^2V^2/d`, the y moments in d dimensions
+(:func:`_y_moment`, a polynomial in d), the hemisphere
+:math:`\\pi^{(d-1)/2}\\Gamma(\\frac{m+1}2)/\\Gamma(\\frac{m+d}2)` (:func:`hemisphere_moment`), the g moment
+(:func:`radial_moment`) and the Maxwellian normalization :math:`(b/\\pi)^{d/2}`
+(:func:`_monomial_factor`), and the norms :math:`4/[d(d+2)\\Gamma(d/2)]\\int x^{d/2+1}e^{-x}\\ldots`.
+The powers of :math:`\\theta` and :math:`1+\\theta` of a monomial do not depend on d, nor does the
+transcendental factor for d = 2, 3 (:func:`transcendental`), so a :class:`Core` has the same form for
+disks and spheres; the cores are per :math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}`.  The building blocks
+are those of :mod:`derivations.dimension`.
+
 **Non-collisional terms.**  With :math:`f^{(1)}\\propto T^{-2}F(V/\\sqrt T)` (hard spheres:
 :math:`\\eta\\propto T^{1/2}`), the time derivative :math:`\\partial_t^{(0)}f^{(1)} =
 -(\\zeta^{(0)}-\\xi^{(0)})T\\partial_Tf^{(1)}` and the thermostat term
@@ -80,16 +94,83 @@ from functools import lru_cache
 import sympy as sp
 from sympy.polys.rings import ring
 
+from . import dimension as D
 from .symbols import alpha, b1, b2, mu
 
 #: default largest Sonine order of the generated code (indices p, q < NMAX)
 NMAX = 6
+#: the dimensions the code is generated for (3: hard spheres, the seed paper; 2: hard disks)
+DIMENSIONS = (3, 2)
 
 TH = sp.symbols("theta", positive=True)  # b_2/b_1
 BI = sp.symbols("B_inv", positive=True)  # 1/(1 + theta)
 AA = sp.symbols("A", positive=True)  # mu_21 (1 + alpha_12)
 DOM = sp.QQ[TH, BI, AA]
 SR, Y2, YG, GG, U, W = ring("Y2 YG G u w", DOM)
+
+
+# ------------------------------------------------------------------ dimension d
+def shear_index(d=3):
+    """Sonine index of the shear problem in d dimensions, :math:`d/2 + 1` (5/2 for spheres, 2 for disks).
+
+    :math:`V_xV_yS^{(p)}_{d/2+1}(bV^2)` are orthogonal under the Maxwellian: the weight is
+    :math:`V^4\\cdot V^{d-1}dV\\,e^{-bV^2}\\propto x^{d/2+1}e^{-x}dx`.
+    """
+    return sp.Rational(d, 2) + 1 if isinstance(d, int) else sp.sympify(d) / 2 + 1
+
+
+def shear_trace(d=3):
+    """:math:`\\Delta_{abab} = (d-1)(d+2)/2` of the projector on symmetric traceless tensors (5 for d = 3).
+
+    :math:`\\Delta_{xyxy} = 1/2`, so the xy,xy component of an isotropic form is
+    :math:`1/[(d-1)(d+2)]` times its full contraction (1/10 for d = 3, 1/4 for d = 2).
+    """
+    return D.traceless_norm(d)
+
+
+def hemisphere_moment(m, d=3):
+    """:math:`\\int d\\hat\\sigma\\,\\Theta(u)u^m = \\pi^{(d-1)/2}\\Gamma(\\frac{m+1}2)/\\Gamma(\\frac{m+d}2)`, u = sigma^.g^.
+
+    With :math:`\\hat\\sigma = u\\hat g+\\sqrt{1-u^2}\\,\\omega`, :math:`d\\hat\\sigma = (1-u^2)^{(d-3)/2}du\\,d\\omega`
+    (omega on :math:`S^{d-2}`, area :math:`2\\pi^{(d-1)/2}/\\Gamma(\\frac{d-1}2)`), a Beta integral.  d = 3:
+    :math:`2\\pi/(m+1)` (:func:`derivations.angular.scalar_moment`); d = 2: the arc
+    :math:`\\int_{-\\pi/2}^{\\pi/2}\\cos^m\\phi\\,d\\phi`.
+    """
+    return D.hemisphere_scalar_moment(m, d)
+
+
+def radial_moment(l, d=3):
+    """:math:`\\int d^dg\\,e^{-g^2}|g|^l = \\pi^{d/2}\\Gamma(\\frac{l+d}2)/\\Gamma(\\frac d2)` (the solid angle
+    :math:`2\\pi^{d/2}/\\Gamma(d/2)` times the radial Gamma integral)."""
+    d = sp.sympify(d)
+    return D.solid_angle(d) * sp.gamma((l + d) / 2) / 2
+
+
+def transcendental(l, d=3):
+    """The power of pi in :func:`_monomial_factor` for radial power l (u power of the same parity).
+
+    :math:`\\pi^{(d-1)/2}` times :math:`\\pi^{-1/2}` when d and l are odd, :math:`\\pi^{1/2}` when both are even:
+    :math:`\\sqrt\\pi` (odd l) and :math:`\\pi` (even l) for d = 2 and 3 alike.
+    """
+    e = -1 if (d % 2 and l % 2) else 1 if (d % 2 == 0 and l % 2 == 0) else 0
+    return sp.pi ** (sp.Rational(d - 1, 2) + sp.Rational(e, 2))
+
+
+@lru_cache(maxsize=None)
+def _monomial_factor(m, l, d=3):
+    """:math:`\\pi^{-d/2}\\times` :func:`hemisphere_moment` (m) :math:`\\times` :func:`radial_moment` (l), over its
+    transcendental part :func:`transcendental` (:math:`\\sqrt\\pi` for odd l, :math:`\\pi` for even l when
+    d = 2, 3): a rational (asserted).
+
+    The :math:`\\pi^{-d/2}` is the rest of the Maxwellian normalization :math:`(b_1b_2/\\pi^2)^{d/2}` once
+    the y moment (:func:`_y_moment`, per :math:`\\pi^{d/2}`) is taken.  In the integrands of this
+    module the total power m of u has the parity of l, which makes the ratio rational.
+    """
+    ref = transcendental(l, d)
+    v = sp.simplify(hemisphere_moment(m, d) * radial_moment(l, d) / sp.pi ** (sp.Rational(d, 2)) / ref)
+    if not v.is_Rational:
+        raise AssertionError(f"hemisphere/radial factor not rational: m = {m}, l = {l}, d = {d}: {v}")
+    return v
 
 
 # ------------------------------------------------------------------ Sonine polynomials
@@ -100,31 +181,36 @@ def sonine_coefficients(p, k=sp.Rational(5, 2)):
                  for r in range(p + 1))
 
 
-def sonine_polynomial(p, x):
-    return sum(c * x**r for r, c in enumerate(sonine_coefficients(p)))
+def sonine_polynomial(p, x, k=sp.Rational(5, 2)):
+    return sum(c * x**r for r, c in enumerate(sonine_coefficients(p, k)))
 
 
 # ------------------------------------------------------------------ the integration functional
 @lru_cache(maxsize=None)
-def _y_moment(a, c, k):
-    """:math:`\\pi^{-3/2}B^{-(2a+c+k+3)/2}\\int d^3y\\,e^{-y^2/B}(y^2)^a(y\\cdot\\hat g)^c(y\\cdot\\hat\\sigma)^k` as a polynomial in u.
+def _y_moment(a, c, k, d=3):
+    """:math:`\\pi^{-d/2}B^{-(2a+c+k+d)/2}\\int d^dy\\,e^{-y^2/B}(y^2)^a(y\\cdot\\hat g)^c(y\\cdot\\hat\\sigma)^k` as a polynomial in u.
 
-    Axes: :math:`\\hat g = \\hat z`, :math:`\\hat\\sigma = u\\hat z + \\sqrt{1-u^2}\\hat x`; the
-    Gaussian moment of :math:`y_x^jy_z^l(y^2)^a` is the solid-angle average times the radial
-    moment (the formulas of :mod:`derivations.gaussian`).  Returns {power of u: rational}.
+    Axes: :math:`\\hat g = \\hat z`, :math:`\\hat\\sigma = u\\hat z + \\sqrt{1-u^2}\\hat x` (two axes: any
+    d >= 2); the Gaussian moment of :math:`y_x^jy_z^l(y^2)^a` is the solid-angle integral
+    :math:`2\\Gamma(\\frac{j+1}2)\\Gamma(\\frac{l+1}2)\\pi^{(d-2)/2}/\\Gamma(\\frac{j+l+d}2)` times the radial moment
+    :math:`\\Gamma(\\frac{2a+j+l+d}2)/2`, so per :math:`\\pi^{d/2}` it is
+    :math:`\\Gamma(\\frac{j+1}2)\\Gamma(\\frac{l+1}2)/\\pi` times the rising factorial
+    :math:`(\\frac{j+l+d}2)_a`: rational, a polynomial in d (``d`` may be a SymPy symbol).
+    Returns {power of u: coefficient}.
     """
     uu = sp.Symbol("u")
+    dd = sp.sympify(d)
     out = sp.S.Zero
     for j in range(0, k + 1, 2):  # odd powers of y_x vanish
         l = c + k - j
         if l % 2:
             continue
-        # solid angle: 2 Gamma((j+1)/2) Gamma(1/2) Gamma((l+1)/2) / Gamma((j+l+3)/2)
-        ang = 2 * sp.gamma(sp.Rational(j + 1, 2)) * sp.gamma(sp.Rational(1, 2)) * sp.gamma(sp.Rational(l + 1, 2)) \
-            / sp.gamma(sp.Rational(j + l + 3, 2))
-        rad = sp.gamma(sp.Rational(2 * a + j + l + 3, 2)) / 2  # times B^((2a+j+l+3)/2)
+        ang = sp.gamma(sp.Rational(j + 1, 2)) * sp.gamma(sp.Rational(l + 1, 2)) / sp.pi
+        rad = sp.expand(sp.rf((j + l + dd) / 2, a)) if dd.is_Symbol else sp.rf(sp.Rational(j + l, 2) + dd / 2, a)
         out += sp.binomial(k, j) * uu ** (k - j) * (1 - uu**2) ** (j // 2) * ang * rad
-    poly = sp.Poly(sp.expand(out / sp.pi ** sp.Rational(3, 2)), uu)
+    poly = sp.Poly(sp.expand(out), uu)
+    if dd.is_Symbol:
+        return {m[0]: sp.expand(cf) for m, cf in poly.terms()}
     return {m[0]: sp.nsimplify(cf) for m, cf in poly.terms()}
 
 
@@ -185,35 +271,47 @@ def _to_r2(cf, e_th, e_b):
     return out
 
 
-def integrate(P):
-    """:math:`(\\theta/\\pi^2)^{3/2}\\int dV_1dV_2e^{-V_1^2-\\theta V_2^2}\\int d\\hat\\sigma\\,\\Theta(\\hat\\sigma\\cdot g)\\,P` as a :class:`Core`.
+def monomial_groups(P, d=3):
+    """The monomials of ``P`` integrated over y and sigma^ and g's directions: {(K, l): coefficient in DOM}.
 
-    ``P`` is a ring polynomial in (y^2, y.g^, |g|, u, w).  For the monomial
-    :math:`(y^2)^a(y\\cdot\\hat g)^cw^ku^n|g|^l`: the y moment :math:`\\pi^{3/2}B^{(K+3)/2}\\,\\mathrm{ym}(u)`
-    (K = 2a+c+k), the hemisphere :math:`2\\pi/(n+m+1)` per :math:`u^m`, the g moment
-    :math:`4\\pi\\Gamma(\\frac{l+3}2)/(2\\lambda^{(l+3)/2})` with :math:`\\lambda = \\theta/B`, and the
-    Jacobian :math:`B^{-3}`, B = 1 + theta.  Odd l gives the :math:`\\sqrt\\pi\\sqrt{1+\\theta}/\\sqrt\\theta` of
-    :class:`Core`; the even-l terms cancel (asserted).
+    For :math:`(y^2)^a(y\\cdot\\hat g)^cw^ku^n|g|^l`: the y moment :math:`\\pi^{d/2}B^{(K+d)/2}\\,\\mathrm{ym}(u)`
+    (:func:`_y_moment`, K = 2a+c+k), the hemisphere :func:`hemisphere_moment` (n + m) per :math:`u^m`
+    and the g moment :func:`radial_moment` (l) :math:`\\cdot\\lambda^{-(l+d)/2}`, with the
+    :math:`\\pi^{-d}` of the Maxwellians: each group's coefficient is the rational
+    :func:`_monomial_factor` sum, per :math:`\\sqrt\\pi` (odd l) or :math:`\\pi` (even l).
     """
     groups = {}
     for (a, c, l, n, k), coeff in P.terms():
         if (c + k) % 2:
             continue
-        ym = _y_moment(a, c, k)
-        ang = sum(cf * 2 / sp.Integer(n + m + 1) for m, cf in ym.items())  # hemisphere, per pi
+        ym = _y_moment(a, c, k, d)
+        ang = sum(cf * _monomial_factor(n + m, l, d) for m, cf in ym.items())
         key = (2 * a + c + k, l)
         groups[key] = groups.get(key, DOM.zero) + coeff * DOM.convert(sp.Rational(ang))
+    return groups
+
+
+def integrate(P, d=3):
+    """:math:`(\\theta/\\pi^2)^{d/2}\\int d^dV_1d^dV_2e^{-V_1^2-\\theta V_2^2}\\int d\\hat\\sigma\\,\\Theta(\\hat\\sigma\\cdot g)\\,P` as a :class:`Core`.
+
+    ``P`` is a ring polynomial in (y^2, y.g^, |g|, u, w).  The angular and radial numbers are
+    :func:`monomial_groups`'; what is left, the Jacobian :math:`B^{-d}` (B = 1 + theta), the y
+    moment's :math:`B^{(K+d)/2}`, the g moment's :math:`\\lambda^{-(l+d)/2}`, :math:`\\lambda = \\theta/B`, and the
+    :math:`\\theta^{d/2}`, is :math:`(1+\\theta)^{(K+l)/2}\\theta^{-l/2}` in every dimension.  d = 3: the
+    hemisphere :math:`2\\pi/(n+m+1)` and the g moment :math:`4\\pi\\Gamma(\\frac{l+3}2)/2`.  Odd l gives the
+    :math:`\\sqrt\\pi\\sqrt{1+\\theta}/\\sqrt\\theta` of :class:`Core`; the even-l terms cancel (asserted).
+    """
+    if transcendental(1, d) != sp.sqrt(sp.pi):
+        raise ValueError(f"Core's sqrt(pi) holds for d = 2, 3 (d = {d}: {transcendental(1, d)})")
+    groups = monomial_groups(P, d)
     terms = []
     for (K, l), cf in groups.items():
         if not cf:
             continue
         if l % 2 == 0:
             raise AssertionError(f"even radial power l = {l} survived: {cf}")
-        # pi^(5/2) * 4 pi Gamma((l+3)/2)/2 * pi^-3 = sqrt(pi) * 2 Gamma((l+3)/2)  (l odd: Gamma integer)
-        const = 2 * sp.gamma(sp.Rational(l + 3, 2))
-        # B^((K+3)/2 - 3) lam^(-(l+3)/2) theta^(3/2) = (1+theta)^((K+l)/2) theta^(-l/2)
-        #   = sqrt(1+theta) theta^(-1/2) * (1+theta)^((K+l-1)/2) theta^(-(l-1)/2)
-        terms += _to_r2(cf * DOM.convert(sp.Integer(const)), -(l - 1) // 2, (K + l - 1) // 2)
+        # (1+theta)^((K+l)/2) theta^(-l/2) = sqrt(1+theta) theta^(-1/2) * (1+theta)^((K+l-1)/2) theta^(-(l-1)/2)
+        terms += _to_r2(cf, -(l - 1) // 2, (K + l - 1) // 2)
     if not terms:
         return Core(R2.zero)
     a = max(-t for _, t, _ in terms)
@@ -256,12 +354,13 @@ def _powers(x, n):
 
 
 @lru_cache(maxsize=None)
-def power_moments(slot, nmax=NMAX, theta=None, A=None):
+def power_moments(slot, nmax=NMAX, theta=None, A=None, d=3):
     """:math:`E_{rs}` for r, s < nmax: the pair core with :math:`S_p\\to x^r`, :math:`S_q\\to x^s`, in (theta, A).
 
     slot 1: :math:`\\varphi = V_{1x}V_{1y}(V_1^2)^s`; slot 2: :math:`\\varphi = V_{2x}V_{2y}(\\theta V_2^2)^s`.
     Without the prefactors :math:`-4b_1^2` (and :math:`\\mu_{21}/\\mu_{12}`).  ``theta``, ``A``:
-    optional numbers substituted before the integration (fast one-species tables).
+    optional numbers substituted before the integration (fast one-species tables).  ``d``: the
+    dimension (the traceless products carry 1/d, the isotropic projection :math:`1/[(d-1)(d+2)]`).
     """
     v = _vectors()
     if theta is not None or A is not None:
@@ -272,31 +371,33 @@ def power_moments(slot, nmax=NMAX, theta=None, A=None):
         if A is not None:
             sub[AA] = sp.nsimplify(A)
         v = {k: SR({m: DOM.from_sympy(DOM.to_sympy(cf).subs(sub)) for m, cf in e.terms()}) for k, e in v.items()}
+    inv_d = _c(sp.Rational(1, d))
     if slot == 1:
-        gain_c = v["v1pv1"] ** 2 - v["v1pv1p"] * v["v1v1"] * _c(sp.Rational(1, 3))
-        loss_c = v["v1v1"] ** 2 * _c(sp.Rational(2, 3))
+        gain_c = v["v1pv1"] ** 2 - v["v1pv1p"] * v["v1v1"] * inv_d
+        loss_c = v["v1v1"] ** 2 * _c(sp.Rational(d - 1, d))
         xs = v["v1v1"]
     else:
-        gain_c = v["v1pv2"] ** 2 - v["v1pv1p"] * v["v2v2"] * _c(sp.Rational(1, 3))
-        loss_c = v["v1v2"] ** 2 - v["v1v1"] * v["v2v2"] * _c(sp.Rational(1, 3))
+        gain_c = v["v1pv2"] ** 2 - v["v1pv1p"] * v["v2v2"] * inv_d
+        loss_c = v["v1v2"] ** 2 - v["v1v1"] * v["v2v2"] * inv_d
         th = _c(TH) if theta is None else _c(sp.nsimplify(theta))
         xs = th * v["v2v2"]
     xp = _powers(v["v1pv1p"], nmax - 1)  # (b_1 V_1'^2)^r
     x1 = _powers(v["v1v1"], nmax - 1)  # (b_1 V_1^2)^r
     xq = _powers(xs, nmax - 1)
-    rate = v["sg"] * _c(sp.Rational(1, 10))  # collision rate, and the isotropic 1/10
+    rate = v["sg"] * _c(1 / (2 * shear_trace(d)))  # collision rate, and the isotropic 1/10 (d = 3)
     E = {}
     for s in range(nmax):
         gq = gain_c * xq[s] * rate
         lq = loss_c * xq[s] * rate
         for r in range(nmax):
-            E[r, s] = integrate(gq * xp[r] - lq * x1[r])
+            E[r, s] = integrate(gq * xp[r] - lq * x1[r], d)
     return E
 
 
-def _combine(E, p, q):
-    """:math:`\\sum_{r\\le p, s\\le q}S_{p,r}S_{q,s}E_{rs}` (a :class:`Core`)."""
-    Sp, Sq = sonine_coefficients(p), sonine_coefficients(q)
+def _combine(E, p, q, d=3):
+    """:math:`\\sum_{r\\le p, s\\le q}S_{p,r}S_{q,s}E_{rs}` (a :class:`Core`), :math:`S = S_{d/2+1}`."""
+    k = shear_index(d)
+    Sp, Sq = sonine_coefficients(p, k), sonine_coefficients(q, k)
     out = Core(R2.zero)
     for r in range(p + 1):
         for s in range(q + 1):
@@ -305,16 +406,17 @@ def _combine(E, p, q):
 
 
 @lru_cache(maxsize=None)
-def tau_cores(nmax=NMAX):
+def tau_cores(nmax=NMAX, d=3):
     """(T1, T2): first- and second-slot pair cores as nmax x nmax lists of :class:`Core`.
 
     b_1 = 1; both include the prefactor -4 (= -4 b_1^2); T2 is *without* the mass ratio
-    :math:`\\mu_{21}/\\mu_{12}`.  Restore b_1 by the factor :math:`b_1^{-1/2}` (a frequency).
+    :math:`\\mu_{21}/\\mu_{12}`.  Restore b_1 by the factor :math:`b_1^{-1/2}` (a frequency: in
+    every dimension, per :math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}`).
     """
     out = []
     for slot in (1, 2):
-        E = power_moments(slot, nmax)
-        out.append([[_combine(E, p, q).scale(-4) for q in range(nmax)] for p in range(nmax)])
+        E = power_moments(slot, nmax, d=d)
+        out.append([[_combine(E, p, q, d).scale(-4) for q in range(nmax)] for p in range(nmax)])
     return tuple(out)
 
 
@@ -324,24 +426,24 @@ def _restore(core, mass_ratio=False):
     return e * mu / (1 - mu) if mass_ratio else e
 
 
-def tau_first_slot_pair(nmax=NMAX):
-    """:math:`T^{(1)}_{pq}` in (b_1, b_2, mu_21, alpha), per :math:`n_j\\sigma_{ij}^2\\chi_{ij}` (module docstring)."""
-    T1, _ = tau_cores(nmax)
+def tau_first_slot_pair(nmax=NMAX, d=3):
+    """:math:`T^{(1)}_{pq}` in (b_1, b_2, mu_21, alpha), per :math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}` (module docstring)."""
+    T1, _ = tau_cores(nmax, d)
     return [[_restore(e) for e in row] for row in T1]
 
 
-def tau_second_slot_pair(nmax=NMAX):
-    """:math:`T^{(2)}_{pq}` in (b_1, b_2, mu_21, alpha), per :math:`n_j\\sigma_{ij}^2\\chi_{ij}`."""
-    _, T2 = tau_cores(nmax)
+def tau_second_slot_pair(nmax=NMAX, d=3):
+    """:math:`T^{(2)}_{pq}` in (b_1, b_2, mu_21, alpha), per :math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}`."""
+    _, T2 = tau_cores(nmax, d)
     return [[_restore(e, mass_ratio=True) for e in row] for row in T2]
 
 
-def tau_self(nmax=NMAX):
-    """Self-collision part of :math:`\\tau^{pq}_{ii}` per :math:`n_i\\sigma_i^2\\chi_{ii}`: T1 + T2 at theta = 1, mu = 1/2.
+def tau_self(nmax=NMAX, d=3):
+    """Self-collision part of :math:`\\tau^{pq}_{ii}` per :math:`n_i\\sigma_i^{d-1}\\chi_{ii}`: T1 + T2 at theta = 1, mu = 1/2.
 
     SymPy expressions in b_1 and alpha (A = (1+alpha)/2).
     """
-    T1, T2 = tau_cores(nmax)
+    T1, T2 = tau_cores(nmax, d)
     return [[sp.expand((T1[p][q] + T2[p][q]).as_expr(sp.Integer(1), (1 + alpha) / 2)) / sp.sqrt(b1)
              for q in range(nmax)] for p in range(nmax)]
 
@@ -350,46 +452,53 @@ def tau_self(nmax=NMAX):
 _x = sp.Symbol("x", positive=True)
 
 
+def _norm_prefactor(d=3):
+    """:math:`4/[d(d+2)\\Gamma(d/2)]`: the projection weight of :func:`norms` (:math:`8/(15\\sqrt\\pi)` for d = 3, 1/2 for d = 2)."""
+    return 4 / (sp.Integer(d) * (d + 2) * sp.gamma(sp.Rational(d, 2)))
+
+
 @lru_cache(maxsize=None)
-def norms(nmax=NMAX):
+def norms(nmax=NMAX, d=3):
     """:math:`\\frac{1}{n_iT_i^2}\\int m_i^2V_x^2V_y^2S_pS_qf_{i,M}` for p, q < nmax (diagonal; N_00 = 1).
 
-    With :math:`x = b_iV^2` the angular average :math:`V_x^2V_y^2 \\to V^4/15` and
-    :math:`dV\\to 2\\pi b^{-3/2}x^{1/2}dx`: :math:`\\frac{8}{15\\sqrt\\pi}\\int_0^\\infty x^{5/2}e^{-x}S_pS_q\\,dx`.
+    With :math:`x = b_iV^2`, :math:`f_{i,M} = n_i(b_i/\\pi)^{d/2}e^{-x}`, the angular average
+    :math:`V_x^2V_y^2 \\to V^4/[d(d+2)]` and :math:`d^dV\\to \\frac{\\pi^{d/2}}{\\Gamma(d/2)}b^{-d/2}x^{d/2-1}dx`:
+    :math:`\\frac{4}{d(d+2)\\Gamma(d/2)}\\int_0^\\infty x^{d/2+1}e^{-x}S_pS_q\\,dx`
+    (d = 3: :math:`\\frac{8}{15\\sqrt\\pi}\\int x^{5/2}\\ldots`), :math:`S = S_{d/2+1}`.
     """
-    pre = 8 / (15 * sp.sqrt(sp.pi))
-    return [[sp.nsimplify(sp.simplify(pre * sp.integrate(_x ** sp.Rational(5, 2) * sp.exp(-_x)
-                                                       * sonine_polynomial(p, _x) * sonine_polynomial(q, _x),
+    pre, k = _norm_prefactor(d), shear_index(d)
+    return [[sp.nsimplify(sp.simplify(pre * sp.integrate(_x ** k * sp.exp(-_x)
+                                                       * sonine_polynomial(p, _x, k) * sonine_polynomial(q, _x, k),
                                                        (_x, 0, sp.oo))))
              for q in range(nmax)] for p in range(nmax)]
 
 
 @lru_cache(maxsize=None)
-def dilation_matrix(nmax=NMAX):
+def dilation_matrix(nmax=NMAX, d=3):
     """:math:`\\frac{1}{n_iT_i^2}\\int m_iV_xV_yS_p\\,V\\cdot\\partial_V(f_{i,M}m_iV_xV_yS_q)` for p, q < nmax.
 
-    :math:`V\\cdot\\partial_V[e^{-x}V_xV_yS_q(x)] = e^{-x}V_xV_y[2S_q + 2x(S_q'-S_q)]`, x = bV^2;
-    projected as in :func:`norms`.
+    :math:`V\\cdot\\partial_V[e^{-x}V_xV_yS_q(x)] = e^{-x}V_xV_y[2S_q + 2x(S_q'-S_q)]`, x = bV^2
+    (any d: :math:`V\\cdot\\partial_V` is homogeneous of degree zero); projected as in :func:`norms`.
     """
-    pre = 8 / (15 * sp.sqrt(sp.pi))
+    pre, k = _norm_prefactor(d), shear_index(d)
     out = []
     for p in range(nmax):
         row = []
         for q in range(nmax):
-            Sq = sonine_polynomial(q, _x)
+            Sq = sonine_polynomial(q, _x, k)
             dq = 2 * Sq + 2 * _x * (sp.diff(Sq, _x) - Sq)
             row.append(sp.nsimplify(sp.simplify(pre * sp.integrate(
-                _x ** sp.Rational(5, 2) * sp.exp(-_x) * sonine_polynomial(p, _x) * dq, (_x, 0, sp.oo)))))
+                _x ** k * sp.exp(-_x) * sonine_polynomial(p, _x, k) * dq, (_x, 0, sp.oo)))))
         out.append(row)
     return out
 
 
-def one_species_elastic(nmax):
+def one_species_elastic(nmax, d=3):
     """tau^{pq} of one elastic species (b = 1, A = 1), exact: (T1 + T2) at theta = 1, mu = 1/2."""
-    E1 = power_moments(1, nmax, theta=1, A=1)
-    E2 = power_moments(2, nmax, theta=1, A=1)
-    return [[sp.nsimplify(sp.expand(-4 * (_combine(E1, p, q) + _combine(E2, p, q)).value(1, 1))) for q in range(nmax)]
-            for p in range(nmax)]
+    E1 = power_moments(1, nmax, theta=1, A=1, d=d)
+    E2 = power_moments(2, nmax, theta=1, A=1, d=d)
+    return [[sp.nsimplify(sp.expand(-4 * (_combine(E1, p, q, d) + _combine(E2, p, q, d)).value(1, 1)))
+             for q in range(nmax)] for p in range(nmax)]
 
 
 if __name__ == "__main__":  # timing
