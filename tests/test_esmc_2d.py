@@ -342,6 +342,43 @@ def test_dilute_elastic_disks_viscosity_is_gass_not_first_sonine_slow():
     assert abs(r.eta - ETA_FIRST_SONINE) > K * r.eta_stderr
 
 
+def enskog_disks_elastic(phi):
+    """Enskog's viscosity of elastic hard disks, first Sonine, in the reduced units (eta_0* = 1):
+
+    eta* = (1 + phi chi)^2 / chi + (8/pi) phi^2 chi  (Gass, J. Chem. Phys. 54, 1898 (1971):
+    eta/eta_0 = [1 + 2 phi chi + (1 + 8/pi)(phi chi)^2]/chi), the d = 2 case of the d-dimensional form
+    eta_k* (1 + 2^(d-1) phi chi (1+alpha)/(d+2)) + (d/(d+2)) kappa*, eta_k* = (1 + 2^d phi chi/(d+2))/chi,
+    kappa* = 2^(2d+1) phi^2 chi (1+alpha)/(pi (d+2)) at alpha = 1 (Garzo & Dufty, PRE 59, 5895 (1999); d = 3 gives
+    (57)-(59)).  Returns (eta*, the part carried by eta_k*, chi), chi Henderson's."""
+    chi = (1.0 - 7.0 * phi / 16.0) / (1.0 - phi) ** 2
+    kinetic_part = (1.0 + phi * chi) ** 2 / chi
+    return kinetic_part + 8.0 / np.pi * phi**2 * chi, kinetic_part, chi
+
+
+def _dense_elastic(phi, particles, replicas, duration):
+    eta, kinetic_part, chi = enskog_disks_elastic(phi)
+    assert abs(eta - (1 + 2 * phi * chi + (1 + 8 / np.pi) * (phi * chi) ** 2) / chi) < 1e-12  # Gass's form
+    r = _sim(disks(masses=[1.0], phi=phi, alpha=1.0), particles=particles, replicas=replicas, duration=duration)
+    # delta: the higher Sonine corrections multiply the part carried by eta_k by at most the dilute
+    # 1.0219 (they fall with density, as for spheres); the bulk term is exact.  Plus 0.3 % for the
+    # time step and finite N (the extrapolation to a* -> 0 leaves no O(a*^2) bias).
+    _close(r.eta, r.eta_stderr, eta, (GASS_FACTOR - 1.0) * kinetic_part + 0.003 * eta, f"dense elastic disks eta* phi={phi}")
+    return r
+
+
+def test_dense_elastic_disks_viscosity_is_enskogs():
+    """Measured: 1.791 +- 0.028 against Enskog's first Sonine 1.730 (phi = 0.3; the bulk term alone is 23 % of it)."""
+    _dense_elastic(0.3, particles=4000, replicas=32, duration=40.0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("phi", [0.3, 0.5])
+def test_dense_elastic_disks_viscosity_is_enskogs_slow(phi):
+    """Measured (~30 s each): 1.7573 +- 0.0074 (phi = 0.3; Enskog first Sonine 1.7299, +1.6 %, the higher Sonine
+    terms of the kinetic part allow up to +1.7 %) and 4.096 +- 0.015 (phi = 0.5; 4.091)."""
+    _dense_elastic(phi, particles=10000, replicas=160, duration=40.0)
+
+
 # ------------------------------------------------------------ records
 def test_run_record_names_the_dimension_of_disks_only():
     """The run record (and so checkpoints, sweep keys and seeds) carries ``dimension`` for disks only:
