@@ -303,12 +303,14 @@ def test_driven_homogeneous_state_of_one_species_of_disks():
     normalisations: T = sum mV^2/(2N), zeta = (energy lost)/(N T dt) and the Maxwellian <V^4> = 8 (T/m)^2
     in c.  delta: for c, 25 % of |c| + 0.002 (the first Sonine a_2 neglects the higher Sonine terms,
     10-20 % of a_2 at these alpha, as for spheres: Brey, Ruiz-Montero & Cubero, PRE 54, 3664 (1996));
-    for zeta, the c error enters as 3/32 * 0.25 |c| < 0.2 %; for p*, the finite-N 2/N of p^c."""
+    for zeta, the c error enters as 3/32 * 0.25 |c| < 0.2 %; for p*, the finite-N 2/N of p^c.
+    Measured: c = -0.0536 +- 0.0012 (first Sonine -0.0439: the higher Sonine terms, -22 %), zeta* = 0.2553
+    against 0.2556."""
     alpha, phi = 0.8, 0.2
     th = one_species_2d(alpha, phi)
-    particles = 4000
-    r = _sim(disks(masses=[1.0], phi=phi, alpha=alpha), particles=particles, replicas=4, shear=0.0,
-             duration=20.0, burn_in=2.0)
+    particles = 10000
+    r = _sim(disks(masses=[1.0], phi=phi, alpha=alpha), particles=particles, replicas=16, shear=0.0,
+             duration=40.0, burn_in=4.0)
     _close(float(r.c[0]), float(r.c_stderr[0]), th["c"], 0.25 * abs(th["c"]) + 0.002, f"c disks alpha={alpha}")
     _close(r.zeta, r.zeta_stderr, th["zeta"], 0.002 * th["zeta"], f"zeta* disks alpha={alpha}")
     _close(r.pressure, r.pressure_stderr, th["pressure"], 2.0 * (th["pressure"] - 1) / particles, "p* disks")
@@ -394,6 +396,26 @@ def test_run_record_names_the_dimension_of_disks_only():
     # n = phi / (pi/4) for sigma = 1; nu(T0) = sqrt(pi) n v0(T0) = 1
     assert abs(system.n - 0.1 / (np.pi / 4)) < 1e-15
     assert abs(np.sqrt(np.pi) * system.n * 2.0 * np.sqrt(system.T0) - 1.0) < 1e-14
+
+
+def test_replica_blocks_of_disks_combine_to_the_whole_run_bit_for_bit():
+    """``esmc sweep``'s unit of work in 2-d: blocks of replicas (``simulate_block``) combine to the numbers of
+    one ``simulate`` call with the same seed, exactly (every replica keeps its stream), and the
+    combination refuses the blocks for the same point as spheres (the run record names the dimension)."""
+    from esmc.api import combine, simulate_block
+
+    mix = disks(mass_ratio=2.0, x1=0.5, phi=0.15, alpha=0.8)
+    kw = dict(particles=500, replicas=4, seed=9, duration=20.0, burn_in=3.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EsmcWarning)
+        whole = esmc.simulate(mix, theory=False, **kw)
+        blocks = [simulate_block(mix, block=b, **kw) for b in ((0, 1), (1, 4))]
+        parts = combine(mix, blocks, theory=False)
+    for name in ("eta", "eta_stderr", "zeta", "pressure"):
+        assert getattr(parts, name) == getattr(whole, name), name
+    assert np.array_equal(parts.gamma, whole.gamma) and np.array_equal(parts.c, whole.c)
+    with pytest.raises(ValueError, match="not the one"):
+        combine(granvisc.Mixture(mass_ratio=2.0, x1=0.5, phi=0.15, alpha=0.8), blocks, theory=False)
 
 
 def test_sweep_points_take_the_dimension_flag_and_keys_tell_disks_from_spheres():
