@@ -304,8 +304,11 @@ def test_driven_homogeneous_state_of_one_species_of_disks():
     in c.  delta: for c, 25 % of |c| + 0.002 (the first Sonine a_2 neglects the higher Sonine terms,
     10-20 % of a_2 at these alpha, as for spheres: Brey, Ruiz-Montero & Cubero, PRE 54, 3664 (1996));
     for zeta, the c error enters as 3/32 * 0.25 |c| < 0.2 %; for p*, the finite-N 2/N of p^c.
-    Measured: c = -0.0536 +- 0.0012 (first Sonine -0.0439: the higher Sonine terms, -22 %), zeta* = 0.2553
-    against 0.2556."""
+    Measured: c = -0.0536 +- 0.0012 (first Sonine -0.0439), zeta* = 0.2553 against 0.2556.  The difference
+    in c is the higher Sonine terms: the 2-d moment equations of granvisc/_generated/sonine_enskog_d2.py
+    solved to K = 3, 4, 5 (the linear scheme of granvisc._sonine_state with zeta = -(2/d) sum w W_1, d = 2)
+    give c = 2 a_2 = -0.0510, -0.0523, -0.0525 (a cross-check, not used here: the d = 2 theory is not
+    wired into granvisc's API yet)."""
     alpha, phi = 0.8, 0.2
     th = one_species_2d(alpha, phi)
     particles = 10000
