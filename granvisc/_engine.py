@@ -14,6 +14,7 @@ compilation (compiled on first use and cached on disk), and ``prange`` by
 from __future__ import annotations
 
 import importlib
+import math
 import importlib.util
 import inspect
 import os
@@ -46,36 +47,62 @@ def _drop_stale_cache() -> None:
     """
     from runkit.numba_cache import drop_stale_cache
 
-    sources = (_HERE / "_kernel.py", _HERE / "_kernel_state.py", _HERE / "_generated" / "pairs.py",
-               _HERE / "_generated" / "monodisperse.py", _HERE / "_generated" / "fast.py", _HERE / "status.py",
-               _HERE / "fields.py", Path(__file__))
+    generated = [_HERE / "_generated" / f"{stem}{suffix}.py" for stem in ("pairs", "monodisperse", "fast")
+                 for suffix in DIMENSION_SUFFIX.values()]
+    sources = (_HERE / "_kernel.py", _HERE / "_kernel_state.py", *[p for p in generated if p.exists()],
+               _HERE / "status.py", _HERE / "fields.py", Path(__file__))
     drop_stale_cache(sources, [_HERE / "__pycache__", _HERE / "_generated" / "__pycache__"],
                      _HERE / "__pycache__" / "granvisc-kernel.sha256")
 
 
-def _compiled_modules():
-    """The kernel's modules compiled by Numba: {plain module name: compiled twin}."""
-    import numba
+#: The generated modules the kernel imports from, and the suffix of their d = 2 twins
+#: (same function names and signatures: ``derivations/_manifest.py``).
+DIMENSION_SUFFIX = {3: "", 2: "_d2"}
+#: Geometry constants of a kernel module, by dimension (``DIM``, ``BALL_VOLUME``: granvisc._kernel).
+GEOMETRY = {3: {"DIM": 3, "BALL_VOLUME": math.pi / 6.0}, 2: {"DIM": 2, "BALL_VOLUME": math.pi / 4.0}}
+
+
+def _generated_twin(fn, dimension: int):
+    """The generated function ``fn`` (a d = 3 one) of ``dimension``: same name, module ``<stem>_d2``."""
+    if dimension == 3:
+        return fn
+    mod = importlib.import_module(fn.__module__ + DIMENSION_SUFFIX[dimension])
+    return getattr(mod, fn.__name__)
+
+
+def _kernel_modules(dimension: int = 3, compile: bool = True):
+    """The kernel's modules for ``dimension``, compiled by Numba or not: {plain module name: twin}.
+
+    A twin executes the plain module's source once more into a module of its own
+    (``granvisc._kernel_d2_numba``, ...), binds the generated functions of ``dimension``
+    and the geometry constants (:data:`GEOMETRY`), and, with ``compile``, replaces every
+    function by its ``numba.njit`` compilation.
+    """
+    if compile:
+        import numba
 
     twins = {}  # plain module name -> its twin
-    compiled = {}  # (plain module name, function name) -> Numba dispatcher
+    compiled = {}  # (plain module name, function name) -> Numba dispatcher or function
 
     def njit(fn, plain, extra):
         key = (plain, fn.__name__)
         if key not in compiled:
             opts = dict(NUMBA_OPTIONS)
             opts.update(extra.get(fn.__name__, {}))
-            compiled[key] = numba.njit(**opts)(fn)
+            compiled[key] = numba.njit(**opts)(fn) if compile else fn
         return compiled[key]
 
     for plain in KERNEL_MODULES:
         source = importlib.import_module(plain)
-        name = f"{plain}_numba"
+        name = plain + DIMENSION_SUFFIX[dimension] + ("_numba" if compile else "")
         spec = importlib.util.spec_from_file_location(name, source.__file__)
         mod = importlib.util.module_from_spec(spec)
         # registered before execution: Numba's on-disk cache re-imports the module by name
         sys.modules[name] = mod
         spec.loader.exec_module(mod)
+        for const, value in GEOMETRY[dimension].items():
+            if const in vars(mod):
+                setattr(mod, const, value)
         extra = getattr(mod, "NUMBA_FUNCTION_OPTIONS", {})
         for attr, value in list(vars(mod).items()):
             if not inspect.isfunction(value):
@@ -85,24 +112,29 @@ def _compiled_modules():
             elif value.__module__ in twins:  # imported from a kernel module before: that twin's function
                 setattr(mod, attr, compiled[(value.__module__, value.__name__)])
             elif value.__module__.startswith("granvisc._generated."):  # a generated pair function
-                setattr(mod, attr, njit(value, value.__module__, {}))
-        if "prange" in vars(mod):
+                fn = _generated_twin(value, dimension)
+                setattr(mod, attr, njit(fn, fn.__module__, {}))
+        if compile and "prange" in vars(mod):
             mod.prange = numba.prange
         twins[plain] = mod
     return twins
 
 
-def kernel(engine: str):
-    """The kernel module for ``engine`` in {"python", "numba"}."""
-    if engine not in _loaded:
-        if engine == "python":
-            _loaded[engine] = importlib.import_module(KERNEL_MODULES[-1])
-        elif engine == "numba":
-            _drop_stale_cache()
-            _loaded[engine] = _compiled_modules()[KERNEL_MODULES[-1]]
-        else:
+def kernel(engine: str, dimension: int = 3):
+    """The kernel module for ``engine`` in {"python", "numba"} and ``dimension`` in {3, 2}."""
+    key = (engine, dimension)
+    if key not in _loaded:
+        if engine not in ("python", "numba"):
             raise ValueError(f"engine must be 'auto', 'python' or 'numba'; got {engine!r}")
-    return _loaded[engine]
+        if dimension not in DIMENSION_SUFFIX:
+            raise ValueError(f"dimension must be one of {sorted(DIMENSION_SUFFIX)}; got {dimension!r}")
+        if engine == "python" and dimension == 3:
+            _loaded[key] = importlib.import_module(KERNEL_MODULES[-1])
+        else:
+            if engine == "numba":
+                _drop_stale_cache()
+            _loaded[key] = _kernel_modules(dimension, compile=engine == "numba")[KERNEL_MODULES[-1]]
+    return _loaded[key]
 
 
 def choose(engine: str, npoints: int, species: int = 2) -> str:

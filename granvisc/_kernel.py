@@ -42,6 +42,13 @@ __all__ = ["solve_point", "solve_many", "NW1", "NW2", "NU_", "MU_", "SCALE_", "f
 #: ``range`` here; ``numba.prange`` in the compiled engine (granvisc._engine)
 prange = range
 
+#: The dimension d of this copy of the kernel and the volume v_d of a ball of unit diameter
+#: (pi/6; pi/4 for disks).  This module, as imported, is the d = 3 kernel; granvisc._engine makes
+#: the d = 2 kernel from the same source by setting these two names and binding the generated
+#: functions of the ``*_d2`` modules (same names and signatures) in place of the d = 3 ones.
+DIM = 3
+BALL_VOLUME = pi / 6.0
+
 #: Numba options beyond the library's defaults (granvisc._engine), by function
 NUMBA_FUNCTION_OPTIONS = {"solve_many": {"parallel": True}}
 
@@ -101,15 +108,16 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
     sig = W2[SIG_]
     vol = 0.0
     for i in range(s):
-        vol += x[i] * d[i] * d[i] * d[i]
+        # sigma^d and sigma_ij^(d-1) as products (d = 3 stays bit for bit what it was)
+        vol += x[i] * d[i] * d[i] * d[i] if DIM == 3 else x[i] * d[i] * d[i]
         for j in range(s):
             sig[i, j] = 0.5 * (d[i] + d[j])
-            nu[i, j] = x[j] * sig[i, j] * sig[i, j] * chi[i, j]
+            nu[i, j] = x[j] * (sig[i, j] * sig[i, j] if DIM == 3 else sig[i, j]) * chi[i, j]
             mu[i, j] = m[i] / (m[i] + m[j])
-    n = phi / (pi / 6.0 * vol)  # number density, phi = (pi/6) n sum_i x_i sigma_i^3
-    # nu / n of the reduced units (61) with T = 1
+    n = phi / (BALL_VOLUME * vol)  # number density, phi = v_d n sum_i x_i sigma_i^d
+    # nu / n of the reduced units (61) with T = 1: sqrt(pi) sigma_ab^(d-1) v0
     v0 = sqrt(2.0 * (1.0 / m[ref_a] + 1.0 / m[ref_b]))
-    nu_ref = sqrt(pi) * sig[ref_a, ref_b] * sig[ref_a, ref_b] * v0
+    nu_ref = sqrt(pi) * (sig[ref_a, ref_b] * sig[ref_a, ref_b] if DIM == 3 else sig[ref_a, ref_b]) * v0
     status = OK
     logt = W1[LOGT_]
     W1[SCALE_, 0] = frequency_scale(m, nu, s)
@@ -192,7 +200,8 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
             w = nu[i, j]
             mu_ji = mu[j, i]
             a = alpha[i, j]
-            pre = chi[i, j] * sig[i, j] ** 3 * (1.0 + a)
+            sig_d = sig[i, j] ** 3 if DIM == 3 else sig[i, j] ** 2  # sigma_ij^d
+            pre = chi[i, j] * sig_d * (1.0 + a)
             if kinetic_only:
                 if i == j:
                     tau_0, tau_c, lam = kinetic_self(b[i], a, rb[i])
@@ -217,8 +226,8 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
                 kcoef[j] += pre * x[i] * k_j
                 bulk += pre * m[i] * mu_ji * sig[i, j] * x[i] * x[j] * (bulk0 + bulk_i * c[i] + bulk_j * c[j])
                 p_c += n * pre * m[i] * mu_ji * x[i] * x[j] * pressure
-            if n > 0.0:  # T_i Lambda_ij = n_j sigma_ij^3 chi_ij lambda_pair; zero at phi = 0
-                rhs[i] -= n * x[j] * sig[i, j] ** 3 * chi[i, j] * lam / gamma[i]
+            if n > 0.0:  # T_i Lambda_ij = n_j sigma_ij^d chi_ij lambda_pair; zero at phi = 0
+                rhs[i] -= n * x[j] * sig_d * chi[i, j] * lam / gamma[i]
     for i in range(s):
         tau[i, i] -= 0.5 * (1.0 + kappa) * zeta_mix
     if not solve_linear(tau, rhs, X, s):

@@ -104,7 +104,14 @@ def _describe_mixture(kw):
         head = f"m1/m2 = {kw['mass_ratio']:g}, sigma1/sigma2 = {kw['size_ratio']:g}, x1 = {kw['x1']:g}"
     else:
         head = ", ".join(f"{k} = {kw[k]}" for k in ("masses", "diameters", "fractions") if k in kw)
-    return f"{head}, phi = {kw['phi']:g}, alpha = {kw['alpha']:g}"
+    tail = "" if kw.get("dimension", 3) == 3 else ", hard disks (d = 2; phi is the area fraction)"
+    return f"{head}, phi = {kw['phi']:g}, alpha = {kw['alpha']:g}{tail}"
+
+
+def _units(kw):
+    """The reduced units (60)-(61), with sigma_12^(d-1) for disks."""
+    power = "sigma_12" if kw.get("dimension", 3) == 2 else "sigma_12^2"
+    return f"reduced, eqs. (60)-(61): eta* = nu eta/(nT), nu = sqrt(pi) n {power} v0"
 
 
 def _fmt(v):
@@ -119,7 +126,7 @@ def cmd_viscosity(a) -> int:
     if a.json:
         d = r.as_dict()
         d["mixture"] = {k: v for k, v in kw.items()}
-        d["units"] = "reduced, eqs. (60)-(61): eta* = nu eta/(n T), nu = sqrt(pi) n sigma_12^2 v0"
+        d["units"] = _units(kw)
         d["version"] = __version__
         print(json.dumps(d, indent=2))
         return 0
@@ -138,7 +145,7 @@ def cmd_viscosity(a) -> int:
         lines.append(f"sonine     {order}" + ("" if r.truncation_error is None else
                      f"; truncation error estimate |eta_N - eta_N-1|/eta_N = {float(r.truncation_error):.1e}"))
     lines += [
-        "units      reduced, eqs. (60)-(61): eta* = nu eta/(nT), nu = sqrt(pi) n sigma_12^2 v0",
+        f"units      {_units(kw)}",
         "",
         f"  eta*        {_fmt(r.eta)}",
         f"  eta_k*      {_fmt(r.eta_kinetic)}   (" + ", ".join(
@@ -151,7 +158,7 @@ def cmd_viscosity(a) -> int:
     lines += [
         "  c_i         " + " ".join(_fmt(c) for c in r.c) + "   (fourth cumulants, = 2 a_2)",
         f"  zeta*       {_fmt(r.zeta)}",
-        f"  p*          {_fmt(r.pressure)}   (p/(nT), eq. (36))",
+        f"  p*          {_fmt(r.pressure)}   (p/(nT), eq. (36)" + (")" if mix.dimension == 3 else " in d = 2)"),
         "",
         f"status     {_st.describe(r.status)}",
     ]

@@ -16,6 +16,12 @@ same definition is used with species 2 = species 1 (so that a one-species gas
 and a "mixture" of two identical species have the same reduced numbers, and the
 dilute elastic first-Sonine value is :math:`\\eta^* = 5/8`).  For *s* >= 3 the
 pair that sets the unit is ``reference`` (default: the first two species).
+
+Hard disks (``dimension=2``).  :math:`\\phi = (\\pi/4)\\sum_i n_i\\sigma_i^2` is the area
+fraction, the contact values are Jenkins-Mancini's (:func:`granvisc.contact.jenkins_mancini`)
+and the unit frequency is :math:`\\nu = \\sqrt\\pi\\,n\\sigma_{12}v_0` (:math:`\\sigma^2\\to\\sigma^{d-1}`):
+for one species it is the :math:`\\nu_0` of the d-dimensional literature (Brey, Dufty, Kim &
+Santos, PRE 58, 4638 (1998)), and the dilute elastic first-Sonine value is :math:`\\eta^* = 1`.
 """
 
 from __future__ import annotations

@@ -66,6 +66,8 @@ __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_soni
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
 NMAX = _S.NMAX
+#: Dimensions the Sonine-order solver is wired to.
+SONINE_DIMENSIONS = (3,)
 # (KMAX, QMAX: granvisc._sonine_state, the homogeneous state with a_2..a_K; re-exported here)
 
 
@@ -266,7 +268,7 @@ class _System:
 
 
 def _inputs(mixture, thermostat, K, st):
-    _viscosity._require_kernel_dimension(mixture)
+    _viscosity._require_kernel_dimension(mixture, SONINE_DIMENSIONS)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     gamma = np.reshape(st.gamma, (P, s)).astype(float)

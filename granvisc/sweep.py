@@ -110,7 +110,7 @@ DEFAULT_CHUNK = _defaults.CHUNK
 RUN_KEYS = ("workers", "scheduler", "dask_local", "results")
 #: Keys a ``[mixture]`` table may have (the :class:`granvisc.Mixture` arguments a sweep takes).
 MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "alpha_ij",
-                "contact", "reference")
+                "contact", "reference", "dimension")
 #: Most points one sweep may have (a grid, or one swept parameter's NUM).  The theory sweep holds
 #: the whole grid in memory, ~200 bytes per binary point (parameters, chi_ij, alpha_ij, outputs):
 #: 2e7 points are ~4 GB.  Larger grids are refused before anything is allocated; split them.
@@ -288,7 +288,8 @@ def merge_mixture(spec_mixture: dict, args) -> dict:
     per-species lists, so that the two forms never mix.
     """
     base = dict(spec_mixture)
-    flags = {k: getattr(args, k) for k in BINARY + PER_SPECIES + ("phi", "alpha") if getattr(args, k, None) is not None}
+    flags = {k: getattr(args, k) for k in BINARY + PER_SPECIES + ("phi", "alpha", "dimension")
+             if getattr(args, k, None) is not None}
     if any(k in flags for k in PER_SPECIES):
         for k in BINARY:
             base.pop(k, None)
@@ -379,12 +380,12 @@ def _check_chunk(task, result) -> None:
 
 
 def _theory_chunk(phi, masses, diameters, fractions, alpha_ij, reference, contact, thermostat, cumulants, engine,
-                  sonine=1, rtol=None):
+                  sonine=1, rtol=None, dimension=3):
     """One task of the theory sweep: :func:`granvisc.shear_viscosity` on a slice of the grid (worker side)."""
     from .viscosity import SONINE_RTOL, shear_viscosity
 
     mix = Mixture(phi=phi, masses=masses, diameters=diameters, fractions=fractions, alpha_ij=alpha_ij,
-                  reference=tuple(reference), contact=contact)
+                  reference=tuple(reference), contact=contact, dimension=dimension)
     r = shear_viscosity(mix, thermostat=thermostat, cumulants=cumulants, engine=engine, on_failure="nan",
                         sonine=sonine, rtol=SONINE_RTOL if rtol is None else rtol)
     out = {k: np.asarray(getattr(r, k), float).reshape(-1) for k in COLUMNS}
@@ -484,6 +485,8 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = _defaults.THERMOST
         args = {k: v[lo:hi] for k, v in arrays.items()}
         args.update(reference=list(mix.reference), contact=contact, thermostat=thermostat, cumulants=cumulants,
                     engine=engine, sonine=sonine, rtol=rtol)
+        if mix.dimension != 3:  # (the tasks of 3-d sweeps are as before)
+            args["dimension"] = mix.dimension
         tasks.append(_tasks.Task(key=_keys.key_of({**spec_key, "chunk_index": i}), func="granvisc.sweep:_theory_chunk",
                                  args=args, cost=hi - lo, weight=hi - lo))
     prov = provenance()
@@ -517,6 +520,8 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = _defaults.THERMOST
     res = {k: np.concatenate([p[0][k] for p in parts]) if parts else np.zeros(0) for k in _CHUNK_ARRAYS}
     revs = sorted({p[1].get("git_revision", "unknown") for p in parts})
     table = dict(params)
+    if mix.dimension != 3:
+        table["dimension"] = np.full(N, mix.dimension, dtype=np.int64)
     for k in COLUMNS:
         table[k] = res[k]
     for i in range(mix.s):

@@ -203,14 +203,14 @@ def _check_state_mixture(state: Result, mix: Mixture) -> None:
                              "homogeneous_state(mixture) for this mixture")
 
 
-#: Dimensions whose generated collision integrals the kernel is wired to.
-KERNEL_DIMENSIONS = (3,)
+#: Dimensions whose generated collision integrals the first-Sonine kernel is wired to.
+KERNEL_DIMENSIONS = (2, 3)
 
 
-def _require_kernel_dimension(mix: Mixture) -> None:
-    if mix.dimension not in KERNEL_DIMENSIONS:
+def _require_kernel_dimension(mix: Mixture, dimensions=KERNEL_DIMENSIONS) -> None:
+    if mix.dimension not in dimensions:
         raise NotImplementedError(f"the theory for dimension={mix.dimension} is not available in this version "
-                                  f"(dimension must be one of {KERNEL_DIMENSIONS})")
+                                  f"(dimension must be one of {dimensions})")
 
 
 def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=None):
@@ -243,7 +243,7 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
     etai = np.full((N, s), np.nan)
     stat = np.zeros(N, dtype=np.int64)
     eng = _engine.choose(engine, N, s)
-    K = _engine.kernel(eng)
+    K = _engine.kernel(eng, mix.dimension)
     if N:
         if eng == "numba":
             nchunks = max(1, min(N, 8 * (os.cpu_count() or 1)))
