@@ -320,6 +320,64 @@ def test_driven_homogeneous_state_of_one_species_of_disks():
     assert r.eta is None
 
 
+def pressure_36_2d(mix, gamma):
+    """The d = 2 form of (36): p* = sum_i x_i gamma_i + (pi/2) n sum_ij x_i x_j sigma_ij^2 chi_ij mu_ji (1+alpha_ij) gamma_i.
+
+    The steps of :func:`pressure_2d` with the transfer mu_ij m_j (1 + alpha_ij)(g.s) s and, for the
+    partial temperatures, m_ij <g^2> = 2 (mu_ji T_i + mu_ij T_j) (exact for any distribution with these
+    T_i: the integrand is quadratic); at alpha = 1 and equal temperatures it is :func:`pressure_2d`."""
+    s = mix.s
+    x = mix.fractions.reshape(s)
+    d = mix.diameters.reshape(s)
+    m = mix.masses.reshape(s)
+    phi = float(mix.phi)
+    sij = 0.5 * (d[:, None] + d[None, :])
+    mu_ji = m[None, :] / (m[:, None] + m[None, :])
+    a = mix.alpha_ij.reshape(s, s)
+    n = number_density_2d(phi, x, d)
+    g = np.asarray(gamma, float)
+    chi = chi_jm(phi, x, d)
+    return float(np.sum(x * g) + np.pi / 2 * n * np.sum(np.outer(x, x) * sij**2 * chi * mu_ji * (1 + a) * g[:, None]))
+
+
+def _theory_or_skip(r):
+    if r.theory is None:
+        pytest.skip("this granvisc has no theory for hard disks")
+    return r.theory
+
+
+def test_driven_homogeneous_state_of_binary_disks_is_the_theorys():
+    """gamma_i, c_i and zeta* of a binary disk mixture against granvisc's first Sonine theory for d = 2 (the
+    theory under comparison), p* against :func:`pressure_36_2d` with the simulated gamma_i.  deltas as for
+    spheres (tests/test_esmc_validation.py): c_i 25 % of |c_i| + 0.003 (the higher Sonine terms; here they
+    are 10-25 %: the K = 5 solution of the d = 2 moment equations gives c = 0.0074, -0.0569 where the first
+    Sonine gives 0.0091, -0.0448), gamma_i and zeta* 0.2 % (what that c error moves), p* 2/N of p^c.
+    Measured (10000 x 64 x 40, benchmarks/esmc_2d_points.json): gamma_1 = 1.13933 +- 0.00038 (theory
+    1.14066), zeta* = 0.22557 +- 0.00008 (0.22576)."""
+    mix = disks(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.8)
+    particles = 10000
+    r = _sim(mix, particles=particles, replicas=16, shear=0.0, duration=40.0, burn_in="auto", theory=True)
+    th = _theory_or_skip(r)
+    for i in range(2):
+        _close(float(r.c[i]), float(r.c_stderr[i]), th["c"][i], 0.25 * abs(th["c"][i]) + 0.003, f"c_{i + 1} disks")
+        _close(float(r.gamma[i]), float(r.gamma_stderr[i]), th["gamma"][i], 0.002 * th["gamma"][i],
+               f"gamma_{i + 1} disks")
+    _close(r.zeta, r.zeta_stderr, th["zeta"], 0.002 * th["zeta"], "zeta* binary disks")
+    want = pressure_36_2d(mix, r.gamma)
+    _close(r.pressure, r.pressure_stderr, want, 2.0 * (want - 1) / particles, "p* binary disks (36) in 2-d")
+
+
+def test_binary_disks_viscosity_is_the_theorys():
+    """eta* of a binary disk mixture (the 2-d Fig. 5 point m1/m2 = 4, phi = 0.2, alpha = 0.9) against granvisc's
+    first Sonine theory for d = 2.  delta 3 % as for spheres at alpha >= 0.8 (the first Sonine error of the
+    kinetic part; 2.2 % for dilute elastic disks) plus 0.3 % (time step, finite N).  Measured (10000 x 200
+    x 40, benchmarks/esmc_2d_points.json): 1.6357 +- 0.0070 against 1.6206 (+0.9 %)."""
+    mix = disks(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
+    r = _sim(mix, particles=4000, replicas=32, duration=40.0, theory=True)
+    th = _theory_or_skip(r)
+    _close(r.eta, r.eta_stderr, th["eta"], 0.033 * th["eta"], "eta* binary disks")
+
+
 # ------------------------------------------------------ dilute viscosity
 def _dilute_elastic(particles, replicas, duration):
     r = _sim(disks(masses=[1.0], phi=0.0, alpha=1.0), particles=particles, replicas=replicas, duration=duration)
