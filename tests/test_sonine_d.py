@@ -209,6 +209,27 @@ def test_tau_self_and_elastic_table():
                     assert s[p * N + q] == pytest.approx(tab[p * ne + q], rel=0, abs=1e-11 * scale)
 
 
+def test_elastic_equal_temperature_reciprocity_and_shift():
+    """Elastic, T_i = T_j: the linearized operator is symmetric (Chapman-Cowling 4.41), and the shift rows p >= 1
+    vanish (A(1 + theta) = 2 theta: Enskog's dense problem is the dilute one rescaled), in d = 2 as in d = 3.
+
+    First slot: T1^pq = T1^qp.  Second slot: T2_ij^pq (b_i, b_j, mu_ji) = T2_ji^qp (b_j, b_i, mu_ij).
+    """
+    mi, mj, T = 1.0, 3.7, 1.3
+    bi, bj = mi / (2 * T), mj / (2 * T)
+    mji, mij = mj / (mi + mj), mi / (mi + mj)
+    t = F.tau_pair(bi, bj, mji, mij, 1.0)
+    u = F.tau_pair(bj, bi, mij, mji, 1.0)
+    for p in range(N):
+        for q in range(N):
+            # exact identities; the float forms lose up to ~1e-9 relative at theta = 3.7 (as in d = 3): 1e-8
+            assert t[p * N + q] == pytest.approx(t[q * N + p], rel=0, abs=1e-8 * _row_scale(t, p, q, N))
+            assert t[N * N + p * N + q] == pytest.approx(u[N * N + q * N + p], rel=0,
+                                                         abs=1e-8 * _row_scale(t, p, q, N, 1))
+    lam = E.lambda_sonine(bi, bj, mji, 1.0)
+    assert lam[0] != 0 and all(abs(v) < 1e-14 * abs(lam[0]) for v in lam[1:])  # w = 0 up to rounding
+
+
 @pytest.mark.slow
 def test_elastic_table_against_cubature():  # ~60 s: the 8 x 8 table needs degree 33
     ne = Q.NMAX_ELASTIC
