@@ -124,8 +124,6 @@ def spec_points(spec: dict, flags=None, params=()) -> list[dict]:
         For a bad parameter (named); ``particles``/``replicas`` that are not integers.
     """
     base = _gsweep.merge_mixture(spec.get("mixture", {}), flags)
-    if getattr(flags, "dimension", None) is not None:  # --dimension overrides the spec (disks: 2)
-        base["dimension"] = flags.dimension
     grid = dict(spec.get("grid", {}))
     parsed = [_gsweep.parse_param(text, SWEEPABLE) for text in params or []]
     names = [n for n, _ in parsed]
