@@ -260,21 +260,33 @@ def test_norms_and_dilation_against_quadrature():
         want = mpmath.gamma(p + 3) / (mpmath.factorial(p) * mpmath.gamma(3))
         assert abs(norms[p] - want) < mpmath.mpf(10) ** -40  # exact rationals in the twin
         for q in range(N):
-            Sp = lambda V: _laguerre(p, 2, V * V)  
-            Sq = lambda V: _laguerre(q, 2, V * V)  
-            # V.d/dV (V_x V_y e^{-V^2} S_q(V^2)) = V_x V_y (2 phi + V phi'), phi = e^{-V^2} S_q(V^2), with
-            # d/dx L_q^{(2)}(x) = -L_{q-1}^{(3)}(x) (Abramowitz-Stegun 22.8.6 in the form of DLMF 18.9.23)
-            dS = (lambda V: -_laguerre(q - 1, 3, V * V)) if q else (lambda V: 0)  
-            dq = lambda V: mpmath.exp(-V * V) * (2 * Sq(V) - 2 * V * V * Sq(V) + 2 * V * V * dS(V))  
-            radial = mpmath.quad(lambda V: V**5 * Sp(V) * dq(V), [0, 3, 8, mpmath.inf])
-            value = 4 / mpmath.pi * mpmath.pi / 4 * radial
             w = (2 * (q + 1) if p == q + 1 else 0) - ((2 * q + 4) if p == q else 0)
-            assert abs(value - w * want) < 1e-15 * (1 + abs(w * want))  # quadrature at 20 digits
+            assert abs(_polar_dilation(p, q) - w * want) < 1e-15 * (1 + abs(w * want))  # quadrature at 20 digits
             assert abs(dil[p * N + q] - w * want) < mpmath.mpf(10) ** -40
-            if q == p:
-                nv = 4 / mpmath.pi * mpmath.pi / 4 * mpmath.quad(lambda V: V**5 * mpmath.exp(-V * V) * Sp(V) ** 2,
-                                                                 [0, 3, 8, mpmath.inf])
-                assert abs(nv - want) < 1e-15 * want
+        assert abs(_polar_norm(p) - want) < 1e-15 * want
+
+
+def _polar_dilation(p, q):
+    """(1/(n T^2)) int d^2V m V_x V_y S_p V.d/dV (f_M m V_x V_y S_q) at b = 1, in polar coordinates.
+
+    V.d/dV (V_x V_y phi) = V_x V_y (2 phi + V phi'), phi = e^{-V^2} S_q(V^2), with
+    d/dx L_q^{(2)}(x) = -L_{q-1}^{(3)}(x) (DLMF 18.9.23); the angle gives int cos^2 sin^2 = pi/4 and
+    m^2/T^2 (b/pi) = 4/pi.
+    """
+
+    def integrand(V):
+        x = V * V
+        sq = _laguerre(q, 2, x)
+        dsq = -_laguerre(q - 1, 3, x) if q else 0
+        return V**5 * _laguerre(p, 2, x) * mpmath.exp(-x) * (2 * sq - 2 * x * sq + 2 * x * dsq)
+
+    return 4 / mpmath.pi * mpmath.pi / 4 * mpmath.quad(integrand, [0, 3, 8, mpmath.inf])
+
+
+def _polar_norm(p):
+    """(1/(n T^2)) int d^2V m^2 V_x^2 V_y^2 S_p^2 f_M at b = 1, in polar coordinates."""
+    return 4 / mpmath.pi * mpmath.pi / 4 * mpmath.quad(lambda V: V**5 * mpmath.exp(-V * V) * _laguerre(p, 2, V * V) ** 2,
+                                                       [0, 3, 8, mpmath.inf])
 
 
 def test_maxwell_moments_against_quadrature():
@@ -283,7 +295,7 @@ def test_maxwell_moments_against_quadrature():
     M = EQ.maxwell_moments()
     for k in range(K + 1):
         for m in range(K + 1):
-            want = mpmath.quad(lambda x: x**k * _laguerre(m, 0, x) * mpmath.exp(-x), [0, 10, 40, mpmath.inf])
+            want = mpmath.quad(lambda x, k=k, m=m: x**k * _laguerre(m, 0, x) * mpmath.exp(-x), [0, 10, 40, mpmath.inf])
             assert abs(M[k * (K + 1) + m] - want) < 1e-18 * (1 + abs(want))  # 30-digit quadrature
     assert np.allclose(E.maxwell_moments(), [float(v) for v in M], rtol=1e-15, atol=0)
 
@@ -460,7 +472,9 @@ def test_free_cooling_a2_is_van_noije_ernst_in_d2():
     for d in (2, 3):
         h = sp.Rational(d, 2)
         S2 = sp.assoc_laguerre(2, h - 1, x)  # x^2/2 - (d+2)x/2 + d(d+2)/8
-        avg = lambda f: sp.integrate(f * x ** (h - 1) * sp.exp(-x), (x, 0, sp.oo)) / sp.gamma(h)  
+        def avg(f, h=h):
+            return sp.integrate(f * x ** (h - 1) * sp.exp(-x), (x, 0, sp.oo)) / sp.gamma(h)
+
         M20, M22 = avg(x**2), avg(x**2 * S2)
         W = SE.moment_cores(2, d)
         A = (1 + al) / 2
@@ -498,11 +512,11 @@ def test_hemisphere_and_radial_factors():
 
     mpmath.mp.dps = 30
     for m in range(8):
-        arc = mpmath.quad(lambda t: mpmath.cos(t) ** m, [-mpmath.pi / 2, mpmath.pi / 2])
+        arc = mpmath.quad(lambda t, m=m: mpmath.cos(t) ** m, [-mpmath.pi / 2, mpmath.pi / 2])
         assert abs(sp.N(S.hemisphere_moment(m, 2), 30) - arc) < 1e-25
         assert S.hemisphere_moment(m, 3) == 2 * sp.pi / (m + 1)
         for l in range(8):
-            rad = 2 * mpmath.pi * mpmath.quad(lambda r: r ** (l + 1) * mpmath.exp(-r * r), [0, mpmath.inf])
+            rad = 2 * mpmath.pi * mpmath.quad(lambda r, l=l: r ** (l + 1) * mpmath.exp(-r * r), [0, mpmath.inf])
             assert abs(sp.N(S.radial_moment(l, 2), 30) - rad) < 1e-25
 
 
