@@ -46,9 +46,27 @@ FIGURES = {
                  alphas=(0.9, 0.7), thermostats=("driven",), quantity="eta"),
 }
 
+#: The d = 2 analogues (hard disks, ``Mixture(dimension=2)``, phi the area fraction) of Figs. 3 and 5,
+#: simulated by the same script (``--figures disks_fig3 disks_fig5``) into ``data/disks_fig*.csv``.
+DISK_FIGURES = {
+    "disks_fig3": dict(x="alpha", points=(0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
+                       fixed=dict(x1=0.5, size_ratio=1.0, mass_ratio=1.0, dimension=2),
+                       alphas=None, phis=(0.0, 0.2, 0.4), thermostats=("driven",), quantity="eta"),
+    "disks_fig5": dict(x="phi", points=(0.0, 0.1, 0.2, 0.3, 0.4, 0.5),
+                       fixed=dict(x1=0.5, size_ratio=1.0, mass_ratio=4.0, dimension=2),
+                       alphas=(0.9, 0.8, 0.7), thermostats=("driven",), quantity="eta"),
+}
+#: Every figure the ESMC script knows, spheres and disks.
+ALL_FIGURES = {**FIGURES, **DISK_FIGURES}
+
+
+def dimension_of(name: str) -> int:
+    """The dimension of figure ``name``: 2 for the disk figures, else 3."""
+    return int(ALL_FIGURES[name]["fixed"].get("dimension", 3))
+
 
 def esmc_files() -> dict[str, Path]:
-    """The ESMC data files present, by figure name (``{"fig2": Path(...), ...}``)."""
+    """The ESMC data files of the paper's figures present, by name (``{"fig2": Path(...), ...}``; spheres only)."""
     return {p.stem: p for p in sorted(DATA_DIR.glob("fig*.csv"))}
 
 
@@ -119,25 +137,26 @@ def color(value: float) -> str:
 
 def curve_parameter(name: str) -> str:
     """The parameter that labels the curves of figure ``name``: ``phi`` for Fig. 3, else ``alpha``."""
-    return "phi" if "phis" in FIGURES[name] else "alpha"
+    return "phi" if "phis" in ALL_FIGURES[name] else "alpha"
 
 
 def x_values(name: str, data: dict[str, np.ndarray]) -> np.ndarray:
     """The x coordinate of each ESMC point of figure ``name`` (``x1/x2`` from ``x1`` for Fig. 8)."""
-    x = FIGURES[name]["x"]
+    x = ALL_FIGURES[name]["x"]
     if x == "x1_over_x2":
         return data["x1"] / (1 - data["x1"])
     return data[x]
 
 
-def theory_at(data: dict[str, np.ndarray], quantity: str = "eta", thermostat: str = "driven") -> np.ndarray:
-    """The first-Sonine theory (granvisc, cumulants kept) at every point of an ESMC table.
+def theory_at(data: dict[str, np.ndarray], quantity: str = "eta", thermostat: str = "driven", dimension: int = 3,
+              sonine=1) -> np.ndarray:
+    """The theory (granvisc, cumulants kept; first Sonine unless ``sonine``) at every point of an ESMC table.
 
     NaN where the theory has no physical solution.
     """
     import granvisc as gv
 
     mix = gv.Mixture(mass_ratio=data["mass_ratio"], size_ratio=data["size_ratio"], x1=data["x1"],
-                     phi=data["phi"], alpha=data["alpha"])
-    r = gv.shear_viscosity(mix, thermostat=thermostat, on_failure="nan")
+                     phi=data["phi"], alpha=data["alpha"], dimension=dimension)
+    r = gv.shear_viscosity(mix, thermostat=thermostat, on_failure="nan", sonine=sonine)
     return np.asarray(getattr(r, quantity))

@@ -109,15 +109,24 @@ def solve_point(m, x, d, chi, alpha, phi, ref_a, ref_b, s, cumulants, kappa, lev
     vol = 0.0
     for i in range(s):
         # sigma^d and sigma_ij^(d-1) as products (d = 3 stays bit for bit what it was)
-        vol += x[i] * d[i] * d[i] * d[i] if DIM == 3 else x[i] * d[i] * d[i]
+        if DIM == 3:
+            vol += x[i] * d[i] * d[i] * d[i]
+        else:
+            vol += x[i] * d[i] * d[i]
         for j in range(s):
             sig[i, j] = 0.5 * (d[i] + d[j])
-            nu[i, j] = x[j] * (sig[i, j] * sig[i, j] if DIM == 3 else sig[i, j]) * chi[i, j]
+            if DIM == 3:
+                nu[i, j] = x[j] * sig[i, j] * sig[i, j] * chi[i, j]
+            else:
+                nu[i, j] = x[j] * sig[i, j] * chi[i, j]
             mu[i, j] = m[i] / (m[i] + m[j])
     n = phi / (BALL_VOLUME * vol)  # number density, phi = v_d n sum_i x_i sigma_i^d
     # nu / n of the reduced units (61) with T = 1: sqrt(pi) sigma_ab^(d-1) v0
     v0 = sqrt(2.0 * (1.0 / m[ref_a] + 1.0 / m[ref_b]))
-    nu_ref = sqrt(pi) * (sig[ref_a, ref_b] * sig[ref_a, ref_b] if DIM == 3 else sig[ref_a, ref_b]) * v0
+    if DIM == 3:
+        nu_ref = sqrt(pi) * sig[ref_a, ref_b] * sig[ref_a, ref_b] * v0
+    else:
+        nu_ref = sqrt(pi) * sig[ref_a, ref_b] * v0
     status = OK
     logt = W1[LOGT_]
     W1[SCALE_, 0] = frequency_scale(m, nu, s)

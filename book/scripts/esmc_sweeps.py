@@ -51,7 +51,7 @@ EXTRA = ("shear", "a_star", "gamma_1", "gamma_1_err", "gamma_2", "gamma_2_err", 
 
 def figure_points(name: str) -> list[dict]:
     """The ESMC points of figure ``name`` (bookdata.FIGURES): mixture parameters and the shear rate."""
-    spec = bookdata.FIGURES[name]
+    spec = bookdata.ALL_FIGURES[name]
     fixed = dict(spec["fixed"])
     if spec.get("phis"):  # Fig. 3: one curve per phi, x = alpha
         curves = [{"phi": phi} for phi in spec["phis"]]
@@ -68,7 +68,7 @@ def figure_points(name: str) -> list[dict]:
                 p["x1"] = x / (1.0 + x)
             else:
                 p[spec["x"]] = float(x)
-            p = {k: float(v) for k, v in p.items()}
+            p = {k: int(v) if k == "dimension" else float(v) for k, v in p.items()}
             p["shear"] = list(SHEAR_DENSE if p["phi"] >= PHI_DENSE else SHEAR_DILUTE)
             out.append(p)
     return out
@@ -79,7 +79,7 @@ def _rows(name, points, table, keys):
     index = {k: i for i, k in enumerate(table["key"])}
     rows = [index[k] for k in keys]
     cols = {c: [table[c][i] for i in rows] for c in COLUMNS + EXTRA}
-    if bookdata.FIGURES[name]["x"] == "x1_over_x2":
+    if bookdata.ALL_FIGURES[name]["x"] == "x1_over_x2":
         cols["x1_over_x2"] = [x1 / (1.0 - x1) for x1 in cols["x1"]]
     if name in RATIO_FIGURES:
         # eta*(alpha, phi)/eta*(1, phi) from independent runs: errors add in quadrature
@@ -106,7 +106,9 @@ def _fmt(value) -> str:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--figures", nargs="+", default=[f for f, s in bookdata.FIGURES.items() if s["points"]],
-                   choices=sorted(bookdata.FIGURES), help="figures to (re)compute (default: all with ESMC points)")
+                   choices=sorted(bookdata.ALL_FIGURES),
+                   help="figures to (re)compute (default: the paper's, all with ESMC points; the disk figures "
+                        "disks_fig3 disks_fig5 when named)")
     p.add_argument("--particles", type=int, default=10_000, help="N = N1 + N2 per replica (default 10000; paper 1e5)")
     p.add_argument("--replicas", type=int, default=160, help="independent replicas per point (default 160; paper 10)")
     p.add_argument("--duration", type=float, default=40.0, help="run length in collision times nu*t (default 40)")
@@ -135,7 +137,7 @@ def main(argv=None) -> int:
 
     settings = dict(particles=args.particles, replicas=args.replicas, duration=args.duration, burn_in=args.burn_in,
                     h=args.h)
-    figs = {name: figure_points(name) for name in args.figures if bookdata.FIGURES[name]["points"]}
+    figs = {name: figure_points(name) for name in args.figures if bookdata.ALL_FIGURES[name]["points"]}
     every = [pt for pts in figs.values() for pt in pts]
     results = args.results or args.out / ".sweep-results"
     t0 = time.perf_counter()
@@ -153,7 +155,8 @@ def main(argv=None) -> int:
         errs = [e / v for e, v in zip(cols["eta_err"], cols["eta"])]
         header = [
             f"figure: {name}",
-            f"quantity: {bookdata.FIGURES[name]['quantity']} (x = {bookdata.FIGURES[name]['x']})",
+            f"quantity: {bookdata.ALL_FIGURES[name]['quantity']} (x = {bookdata.ALL_FIGURES[name]['x']})",
+            f"dimension: {bookdata.dimension_of(name)} ({'hard disks, phi the area fraction' if bookdata.dimension_of(name) == 2 else 'hard spheres'})",
             f"esmc: {table['esmc_version'][0]}",
             f"granvisc: {granvisc.__version__}",
             f"commit: {';'.join(revs)}",
