@@ -51,6 +51,7 @@ TARGETS = (
     "sonine_mp.py",
     "sonine_enskog.py",
     "sonine_enskog_mp.py",
+    "sonine_d2.py", "sonine_d2_mp.py", "sonine_enskog_d2.py", "sonine_enskog_d2_mp.py",
 )
 
 HEADER_RE = re.compile(r"^# (inputs|content)-sha256: ([0-9a-f]{64})$", re.M)

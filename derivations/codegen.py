@@ -182,8 +182,7 @@ def modules() -> list:
                lambda: K.fast_functions(2)),
         Module("monodisperse_d2", "Closed forms for one species of hard disks (d = 2).",
                lambda: K.monodisperse_functions(2)),
-        Module("sonine", S.MODULE_DOC, S.sonine_functions, "numpy", S.sonine_constants),
-        Module("sonine_enskog", S.ENSKOG_DOC, S.enskog_functions, "numpy", S.enskog_constants),
+        *S.sonine_modules(),  # sonine, sonine_enskog (d = 3), sonine_d2, sonine_enskog_d2 (d = 2)
     ]
 
 
