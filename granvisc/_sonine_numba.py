@@ -16,9 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _engine
-from ._generated import pairs as _P
 from ._generated import sonine as _S
-from ._generated import sonine_enskog as _E
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
 NMAX = _S.NMAX
@@ -26,19 +24,35 @@ NMAX = _S.NMAX
 _NB = {}
 
 
-def _numba_kernel():
-    """The compiled kernel (built on first use; Numba's cache on disk, invalidated with the generated code)."""
-    if "k" in _NB:
-        return _NB["k"]
+def _numba_kernel(dim=3):
+    """The compiled kernel of dimension ``dim`` (3: spheres, 2: disks), one per dimension.
+
+    Built on first use from that dimension's generated modules (``_sonine_state._generated``);
+    Numba's cache on disk, invalidated with the generated code of both dimensions.  ``DIM`` is a
+    closure constant of the kernel: sigma^(d-1) of the collision frequencies is computed outside
+    (``w``), sigma^d of the shift and transfer terms and the (d+1)/2 zeta of D inside; the d = 3
+    kernel keeps ``sig ** 3`` and ``2.0 * zeta`` literally.
+    """
+    dim = int(dim)
+    if dim in _NB:
+        return _NB[dim]
     import numba
 
     from runkit.numba_cache import drop_stale_cache
 
+    from ._sonine_state import _generated
+
     here = Path(__file__).parent
+    gen = here / "_generated"
     # Numba checks a cached function against its own file only; tau_pair and the others are inlined
-    drop_stale_cache((Path(__file__), here / "_generated" / "sonine.py", here / "_generated" / "sonine_enskog.py",
-                      here / "_generated" / "pairs.py"), [here / "__pycache__"],
+    drop_stale_cache((Path(__file__),) + tuple(gen / f"{stem}{suf}.py" for suf in ("", "_d2")
+                                                for stem in ("sonine", "sonine_enskog", "pairs")),
+                     [here / "__pycache__"],
                      here / "__pycache__" / "granvisc-sonine-kernel.sha256", pattern=f"{Path(__file__).stem}.*")
+    G = _generated(dim)
+    _S, _E, _P = G.S, G.E, G.P
+    DIM = dim
+    TZ = 2.0 if dim == 3 else (dim + 1) / 2.0  # -T d_T f^(1) on f^(1): (d+1)/2 (3-d: 2)
     opts = dict(_engine.NUMBA_OPTIONS)
     tau_pair = numba.njit(**opts)(_S.tau_pair)
     tau_self = numba.njit(**opts)(_S.tau_self)
@@ -80,12 +94,18 @@ def _numba_kernel():
                             c00[i, j] += w[p, i, j] * f2[1] * c[p, i]
                     if dens[p] > 0.0:
                         lam = lam_p(b[p, i], b[p, j], mji, a)  # (B7) on V_xV_yS_p: - sum_j Lambda~^p_ij
-                        f = dens[p] * x[p, j] * sig[p, i, j] ** 3 * chi[p, i, j] / gamma[p, i]
+                        if DIM == 3:
+                            f = dens[p] * x[p, j] * sig[p, i, j] ** 3 * chi[p, i, j] / gamma[p, i]
+                        else:
+                            f = dens[p] * x[p, j] * sig[p, i, j] ** DIM * chi[p, i, j] / gamma[p, i]
                         for u in range(NM):
                             rhs[i, u] -= f * lam[u]
                         if level >= 2:  # (50), (36): the N-independent parts (_transfer_terms)
                             ki, kj, k0, kci, kcj = coll_pair(b[p, i], b[p, j], mji, a)
-                            pre = chi[p, i, j] * sig[p, i, j] ** 3 * (1.0 + a)
+                            if DIM == 3:
+                                pre = chi[p, i, j] * sig[p, i, j] ** 3 * (1.0 + a)
+                            else:
+                                pre = chi[p, i, j] * sig[p, i, j] ** DIM * (1.0 + a)
                             kco[i] += pre * x[p, j] * ki
                             kco[j] += pre * x[p, i] * kj
                             bulk += (pre * m[p, i] * mji * sig[p, i, j] * x[p, i] * x[p, j]
@@ -113,7 +133,7 @@ def _numba_kernel():
                     M[i, 0, j, 0] += c00[i, j]
                 xi = kappa[p] * zeta[p]
                 for u in range(NM):
-                    M[i, u, i, u] += (2.0 * zeta[p] - 0.5 * xi) * norms[u]
+                    M[i, u, i, u] += (TZ * zeta[p] - 0.5 * xi) * norms[u]
                     for v in range(NM):
                         M[i, u, i, v] += 0.5 * zeta[p] * dil[u, v]
             prev = np.nan
@@ -191,15 +211,18 @@ def _numba_kernel():
             if auto and not singular[p] and not (error[p] <= rtol):
                 unconv[p] = True
 
-    _NB["k"] = kernel
+    _NB[dim] = kernel
     return kernel
 
 
-def _solve_orders_numba(m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, sonine, rtol, cumulants, level):
-    """The compiled engine of :func:`_solve_orders` on the points given (all with a finite state)."""
+def _solve_orders_numba(m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, sonine, rtol, cumulants, level,
+                        dim=3):
+    """The compiled engine of :func:`_solve_orders` on the points given (all with a finite state); ``dim``: d."""
+    from ._sonine_state import _collision_weight
+
     P, s = m.shape
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
-    w = x[:, None, :] * sig**2 * chi
+    w = _collision_weight(x, sig, chi, dim)
     b = m / (2.0 * gamma)
     auto = sonine == "auto"
     n_hi = NMAX if auto else int(sonine)
@@ -212,7 +235,7 @@ def _solve_orders_numba(m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref
     p_star = np.full(P, np.nan)
     eta_c = np.full(P, np.nan)
     C = np.ascontiguousarray
-    _numba_kernel()(C(b), C(w), C(alpha), C(m), C(sig), C(chi), C(c), C(x), C(gamma), C(zeta), C(kappa), C(nu_ref),
+    _numba_kernel(dim)(C(b), C(w), C(alpha), C(m), C(sig), C(chi), C(c), C(x), C(gamma), C(zeta), C(kappa), C(nu_ref),
                     C(dens), bool(cumulants), int(level), n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0),
                     etai, order, error, unconv, singular, p_star, eta_c)
     return etai, eta_c, p_star, singular, order, error, unconv

@@ -9,19 +9,76 @@ collision moments of ``granvisc/_generated/sonine_enskog.py`` (derived in
 
 from __future__ import annotations
 
+import importlib
+import inspect
+import types
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import status as _st
 from ._generated import sonine_enskog as _E
-from .mixture import Mixture
+from .mixture import Mixture, unit_ball_volume
 from .viscosity import Result, _check_state_mixture, homogeneous_state
 
 #: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
 KMAX = _E.KMAX
 #: largest K of the products-kept variant (homogeneous_state_sonine(..., linear=False))
 QMAX = _E.QMAX
+
+#: module suffix of the generated code of each dimension (``sonine.py`` / ``sonine_d2.py``, ...)
+_SUFFIX = {3: "", 2: "_d2"}
+_GEN = {}
+
+
+def _vectorized(P, name):
+    """The scalar generated module ``P`` (``from math import pi, sqrt``) executed with NumPy's sqrt.
+
+    The same generated expressions, vectorized over points, with the same operations in the same
+    order (so the same numbers, to rounding of the ufunc vs. libm sqrt).
+    """
+    src = inspect.getsource(P)
+    head = "from math import pi, sqrt"
+    if src.count(head) != 1:  # pragma: no cover - the generated header changed
+        raise RuntimeError(f"{P.__name__}: unexpected imports; cannot vectorize it")
+    mod = types.ModuleType(name)
+    exec(compile(src.replace(head, "from numpy import pi, sqrt"), P.__file__, "exec"), mod.__dict__)
+    return mod
+
+
+def _generated(dim: int):
+    """The generated modules of dimension ``dim`` (3: spheres, 2: disks), as a namespace.
+
+    Attributes ``S`` (sonine[_d2]), ``E`` (sonine_enskog[_d2]), ``P`` (pairs[_d2]), ``PV`` (``P``
+    vectorized over points, :func:`_vectorized`) and ``dim``.  The d = 2 modules have the same
+    function names, argument lists and OUTPUTS as the d = 3 ones (only sigma^2 -> sigma^(d-1),
+    sigma^3 -> sigma^d in the prefactors left out), so every caller indexes them the same way.
+    """
+    dim = int(dim)
+    if dim not in _GEN:
+        if dim not in _SUFFIX:
+            raise ValueError(f"no generated Sonine-order code for dimension {dim!r} (one of {sorted(_SUFFIX)})")
+        suf = _SUFFIX[dim]
+        S = importlib.import_module("granvisc._generated.sonine" + suf)
+        E = importlib.import_module("granvisc._generated.sonine_enskog" + suf)
+        P = importlib.import_module("granvisc._generated.pairs" + suf)
+        if (S.NMAX, E.KMAX, E.QMAX) != (_E.NMAX, KMAX, QMAX):  # pragma: no cover - regenerated inconsistently
+            raise RuntimeError(f"generated code of dimension {dim}: NMAX, KMAX, QMAX differ from d = 3's")
+        _GEN[dim] = types.SimpleNamespace(dim=dim, S=S, E=E, P=P,
+                                          PV=_vectorized(P, "granvisc._generated._pairs" + suf + "_numpy"))
+    return _GEN[dim]
+
+
+def _dimension(mix) -> int:
+    """The mixture's dimension (3 for objects without one)."""
+    return int(getattr(mix, "dimension", 3))
+
+
+def _collision_weight(x, sig, chi, dim=3):
+    """:math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}` per unit n, shape (P, s, s) (3-d: the sigma_ij^2 of (35), (46))."""
+    if dim == 3:
+        return x[:, None, :] * sig**2 * chi
+    return x[:, None, :] * sig ** (dim - 1) * chi
 
 
 def _flat(mix):
@@ -34,16 +91,21 @@ def _flat(mix):
             f(mix.alpha_ij, (N, s, s)), f(mix.phi, (N,)))
 
 
-def _nu_ref(m, d, ref):
+def _nu_ref(m, d, ref, dim=3):
+    """The unit frequency per unit n, :math:`\\sqrt\\pi\\sigma_{12}^{d-1}v_0` at T = 1 ((61); 3-d: sigma_12^2)."""
     a, b = ref
     sig = 0.5 * (d[:, a] + d[:, b])
     v0 = np.sqrt(2.0 * (1.0 / m[:, a] + 1.0 / m[:, b]))
-    return np.sqrt(np.pi) * sig * sig * v0
+    if dim == 3:
+        return np.sqrt(np.pi) * sig * sig * v0
+    return np.sqrt(np.pi) * sig ** (dim - 1) * v0
 
 
-def _density(x, d, phi):
-    """Number density n at phi = (pi/6) n sum_i x_i sigma_i^3 (diameters in their own units)."""
-    return phi / (np.pi / 6.0 * np.sum(x * d**3, axis=1))
+def _density(x, d, phi, dim=3):
+    """Number density n at phi = v_d n sum_i x_i sigma_i^d (v_3 = pi/6, v_2 = pi/4; diameters in their own units)."""
+    if dim == 3:
+        return phi / (np.pi / 6.0 * np.sum(x * d**3, axis=1))
+    return phi / (unit_ball_volume(dim) * np.sum(x * d**dim, axis=1))
 
 
 def _order_of(cumulants):
@@ -87,9 +149,12 @@ class SonineState:
     linear: bool = True
 
 
-def _moments(b_i, b_j, mu_ji, alpha, K):
-    """(K, 2K - 1, P) collision moments of moments_sonine, cut to a_2..a_K (KMAX layout -> K layout)."""
-    t = np.array(np.broadcast_arrays(*_E.moments_sonine(b_i, b_j, mu_ji, alpha)), dtype=float)
+def _moments(b_i, b_j, mu_ji, alpha, K, E=_E):
+    """(K, 2K - 1, P) collision moments of moments_sonine, cut to a_2..a_K (KMAX layout -> K layout).
+
+    ``E``: the generated sonine_enskog module of the dimension (default d = 3).
+    """
+    t = np.array(np.broadcast_arrays(*E.moments_sonine(b_i, b_j, mu_ji, alpha)), dtype=float)
     W = t.reshape((KMAX, 2 * KMAX - 1) + t.shape[1:])[:K]
     cols = [0] + list(range(1, K)) + list(range(KMAX, KMAX + K - 1))
     return W[:, cols]
@@ -111,12 +176,13 @@ def _safe_solve(A, r):
     return x
 
 
-def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
+def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
     """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
 
     The moment equations (35) times (b_iV^2)^k, k = 1..K (derivations/sonine_enskog.py):
-    :math:`-k\\zeta_i\\langle x^k\\rangle_i = \\sum_j n_j\\sigma_{ij}^2\\chi_{ij}W^{ij}_k(a)`, with
-    :math:`\\zeta_i = -\\frac23\\sum_jn_j\\sigma_{ij}^2\\chi_{ij}W^{ij}_1(a)` (k = 1, :math:`\\langle x\\rangle = 3/2`).
+    :math:`-k\\zeta_i\\langle x^k\\rangle_i = \\sum_j n_j\\sigma_{ij}^{d-1}\\chi_{ij}W^{ij}_k(a)`, with
+    :math:`\\zeta_i = -\\frac2d\\sum_jn_j\\sigma_{ij}^{d-1}\\chi_{ij}W^{ij}_1(a)` (k = 1, :math:`\\langle x\\rangle = d/2`;
+    ``w`` is :func:`_collision_weight`, ``dim`` the dimension d: its generated moments are used).
     Linearized as today's K = 2 convention: the product
     :math:`\\zeta_i\\langle x^k\\rangle_i = [\\zeta_i^{(0)} + \\delta\\zeta_i(a)][M_{k0} + \\sum_mM_{km}a_{i,m}]`
     keeps :math:`\\zeta_i^{(0)}M_{km}a_{i,m} + M_{k0}\\delta\\zeta_i` and drops :math:`\\delta\\zeta_i\\,a`; the
@@ -132,7 +198,8 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     e = np.exp(logt)
     gamma = e / np.sum(x * e, axis=1, keepdims=True)
     b = m / (2.0 * gamma)
-    Mm = np.array(_E.maxwell_moments(), dtype=float).reshape(KMAX + 1, KMAX + 1)
+    E = _generated(dim).E
+    Mm = np.array(E.maxwell_moments(), dtype=float).reshape(KMAX + 1, KMAX + 1)
     nk = K - 1  # unknowns per species
     Z0 = np.zeros((P, s))
     Zl = np.zeros((P, s, s, nk))  # d zeta_i / d a_{l,m}
@@ -141,13 +208,13 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     for i in range(s):
         for j in range(s):
             mu_ji = m[:, j] / (m[:, i] + m[:, j])
-            W = _moments(b[:, i], b[:, j], mu_ji, alpha[:, i, j], K)  # (K, 2K-1, P)
+            W = _moments(b[:, i], b[:, j], mu_ji, alpha[:, i, j], K, E)  # (K, 2K-1, P)
             wij = w[:, i, j]
             L0[:, i, :] += (wij * W[:, 0]).T
             Ll[:, i, :, i, :] += np.moveaxis(wij * W[:, 1:K], -1, 0)
             Ll[:, i, :, j, :] += np.moveaxis(wij * W[:, K:], -1, 0)
-    Z0 = -2.0 / 3.0 * L0[:, :, 0]
-    Zl = -2.0 / 3.0 * Ll[:, :, 0]
+    Z0 = -2.0 / dim * L0[:, :, 0]  # <x> = d/2
+    Zl = -2.0 / dim * Ll[:, :, 0]
     if K < 2:
         return gamma, np.zeros((P, s, 0)), Z0
     A = np.zeros((P, s, nk, s, nk))
@@ -168,7 +235,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     for i in range(s):
         for j in range(s):
             mu_ji = m[:, j] / (m[:, i] + m[:, j])
-            t = np.array(np.broadcast_arrays(*_E.moments_quadratic(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
+            t = np.array(np.broadcast_arrays(*E.moments_quadratic(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
                          dtype=float).reshape((QMAX, QMAX - 1, QMAX - 1, P))[:K, :nk, :nk]
             Q[:, i, j] = w[:, i, j, None, None, None] * np.moveaxis(t, -1, 0)
     Mk = np.array([[Mm[k, mm] for mm in range(2, K + 1)] for k in range(K + 1)])
@@ -176,7 +243,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     def residual(a):
         # W_k(a) per species, k = 1..K: linear + bilinear
         Wk = L0 + np.einsum("pikln,pln->pik", Ll, a) + np.einsum("pijkml,pim,pjl->pik", Q, a, a)
-        z = -2.0 / 3.0 * Wk[:, :, 0]
+        z = -2.0 / dim * Wk[:, :, 0]
         R = np.stack([Wk[:, :, k - 1] + k * z * (Mm[k, 0] + np.einsum("m,pim->pi", Mk[k], a))
                       for k in range(2, K + 1)], axis=-1)
         return R.reshape(P, s * nk), z
@@ -197,7 +264,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True):
     return gamma, a, zeta
 
 
-def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
+def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True, dim=3):
     """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <= 0.5).
 
     Returns (logt, converged); converged: the last step below 1e-13 and the residual below 1e-9 of the
@@ -211,13 +278,13 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
     converged = np.zeros(P, dtype=bool)
     h = 1e-7
     for _ in range(maxiter):
-        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
         F = z[:, :-1] - z[:, -1:]
         J = np.empty((P, s - 1, s - 1))
         for k in range(s - 1):
             lt = logt.copy()
             lt[:, k] += h
-            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear)
+            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear, dim)
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
         step = _safe_solve(J, -F)
         fine = np.all(np.isfinite(step), axis=1)
@@ -226,7 +293,7 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True):
         converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
         if np.all(converged | ~ok):
             break
-    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
+    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
     return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu)
 
 
@@ -253,16 +320,17 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
         a = (np.asarray(base.c)[..., None] / 2.0) if K == 2 else np.zeros(shape + (s, 0))
         return SonineState(gamma=base.gamma, a=a, c=np.asarray(base.c), zeta=base.zeta, status=base.status, K=K,
                            mixture=mixture)
+    dim = _dimension(mixture)
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
-    w = x[:, None, :] * sig**2 * chi
+    w = _collision_weight(x, sig, chi, dim)
     g0 = np.reshape(base.gamma, (P, s)).astype(float)
     status = np.array(np.reshape(base.status, (P,)), copy=True)
     ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
     logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
     logt = logt - logt[:, -1:]
-    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter, linear)
-    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, linear)
-    zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference)
+    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter, linear, dim)
+    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
+    zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference, dim)
     good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))
     status = np.where(ok & ~good, status | _st.NO_CONVERGENCE, status)
     status = np.where(good & np.any(np.abs(2.0 * a[:, :, 0]) > _st.LARGE_CUMULANT_THRESHOLD, axis=1), status | _st.LARGE_CUMULANT, status)

@@ -51,10 +51,9 @@ from . import status as _st
 from .defaults import CUMULANTS, SONINE, THERMOSTAT
 from ._generated import pairs as _P
 from ._generated import sonine as _S
-from ._generated import sonine_enskog as _E
 from ._sonine_numba import _solve_orders_numba
-from ._sonine_state import (KMAX, SonineState, _density, _flat, _nu_ref, _order_of, _state_for,
-                            homogeneous_state_sonine)
+from ._sonine_state import (KMAX, SonineState, _collision_weight, _density, _dimension, _flat, _generated, _nu_ref,
+                            _order_of, _state_for, homogeneous_state_sonine)
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
 from ._sonine_state import QMAX, _kstate_eval, _kstate_root, homogeneous_result  # noqa: F401
 from .mixture import Mixture
@@ -66,22 +65,22 @@ __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_soni
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
 NMAX = _S.NMAX
-#: Dimensions the Sonine-order solver is wired to.
-SONINE_DIMENSIONS = (3,)
+#: Dimensions the Sonine-order solver is wired to (the generated modules of each: ``_sonine_state._generated``).
+SONINE_DIMENSIONS = (2, 3)
 # (KMAX, QMAX: granvisc._sonine_state, the homogeneous state with a_2..a_K; re-exported here)
 
 
-def _pair_blocks(b_i, b_j, mu_ji, mu_ij, alpha, n):
-    """(T1, T2), each of shape (P, n, n), from the generated pair cores."""
-    t = np.array(np.broadcast_arrays(*_S.tau_pair(b_i, b_j, mu_ji, mu_ij, alpha)), dtype=float)
+def _pair_blocks(b_i, b_j, mu_ji, mu_ij, alpha, n, S=_S):
+    """(T1, T2), each of shape (P, n, n), from the generated pair cores (``S``: sonine[_d2])."""
+    t = np.array(np.broadcast_arrays(*S.tau_pair(b_i, b_j, mu_ji, mu_ij, alpha)), dtype=float)
     N = NMAX
     T1 = np.moveaxis(t[: N * N].reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
     T2 = np.moveaxis(t[N * N:].reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
     return T1, T2
 
 
-def _self_block(b, alpha, n):
-    t = np.array(np.broadcast_arrays(*_S.tau_self(b, alpha)), dtype=float)
+def _self_block(b, alpha, n, S=_S):
+    t = np.array(np.broadcast_arrays(*S.tau_self(b, alpha)), dtype=float)
     N = NMAX
     return np.moveaxis(t.reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
 
@@ -92,30 +91,23 @@ def _numpy_pairs():
     The generated module is scalar code (``from math import pi, sqrt``, straight-line arithmetic);
     executed with NumPy's ``sqrt`` it evaluates every point of an array at once, with the same
     operations in the same order (so the same numbers, to rounding of the ufunc vs. libm sqrt).
+    The d = 2 twin (from pairs_d2) is ``_generated(2).PV``.
     """
-    import inspect
-    import types
-
-    src = inspect.getsource(_P)
-    head = "from math import pi, sqrt"
-    if src.count(head) != 1:  # pragma: no cover - the generated header changed
-        raise RuntimeError("granvisc._generated.pairs: unexpected imports; cannot vectorize it")
-    mod = types.ModuleType("granvisc._generated._pairs_numpy")
-    exec(compile(src.replace(head, "from numpy import pi, sqrt"), _P.__file__, "exec"), mod.__dict__)
-    return mod
+    return _generated(3).PV
 
 
 _PV = _numpy_pairs()
 
 
-def _c_terms(fn, b_i, b_j, mu_ji, alpha):
-    """(value, c_i, c_j) of a first-Sonine pair term, shape (3, P) (``fn`` of the vectorized pairs module)."""
+def _c_terms(fn, b_i, b_j, mu_ji, alpha, PV=None):
+    """(value, c_i, c_j) of a first-Sonine pair term, shape (3, P) (``fn``'s namesake in ``PV``, the
+    vectorized pairs module of the dimension; default d = 3)."""
     b_j, mu_ji = np.broadcast_to(b_j, b_i.shape), np.broadcast_to(mu_ji, b_i.shape)
-    f = getattr(_PV, fn.__name__)
+    f = getattr(_PV if PV is None else PV, fn.__name__)
     return np.array(np.broadcast_arrays(*f(b_i, b_j, mu_ji, alpha)), dtype=float)
 
 
-def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True, dens=None):
+def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True, dens=None, dim=3):
     """The sN x sN matrix and right-hand side of the order-n system, per unit number density.
 
     Parameters
@@ -123,54 +115,60 @@ def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True,
     m, x, d : (P, s) masses, mole fractions, diameters; chi, alpha : (P, s, s);
     gamma, c : (P, s) temperature ratios and cumulants c_i = 2 a_{i,2}; zeta : (P,) the common
     cooling rate zeta^(0)/n at T = 1; kappa : (P,) xi/zeta; n : Sonine order (1..NMAX);
-    dens : (P,) number density n (T = 1 units; None or 0: dilute, no shift term).
+    dens : (P,) number density n (T = 1 units; None or 0: dilute, no shift term);
+    dim : the dimension d (3: spheres, 2: disks): its generated cores, :math:`\\sigma_{ij}^{d-1}` in the
+    collision frequencies, :math:`\\sigma_{ij}^d` in the shift term, and
+    :math:`D_{pq} = (\\tfrac{d+1}2\\zeta^{(0)} - \\tfrac12\\xi^{(0)})N_p\\delta_{pq} + \\ldots` (from
+    :math:`T\\partial_Tf^{(1)} = -\\tfrac{d+1}2f^{(1)} - \\tfrac12V\\cdot\\partial_Vf^{(1)}`; 3-d: 2 zeta).
 
     Returns
     -------
     (M, rhs) with M of shape (P, s n, s n) (index i*n + p) and rhs (P, s n).
     """
     P, s = m.shape
+    G = _generated(dim)
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
-    w = x[:, None, :] * sig**2 * chi  # n_j sigma_ij^2 chi_ij per n
+    w = _collision_weight(x, sig, chi, dim)  # n_j sigma_ij^(d-1) chi_ij per n
     b = m / (2.0 * gamma)
     M = np.zeros((P, s, n, s, n))
-    norms = np.array(_S.norms(), dtype=float)[:n]
-    dil = np.array(_S.dilation(), dtype=float).reshape(NMAX, NMAX)[:n, :n]
+    norms = np.array(G.S.norms(), dtype=float)[:n]
+    dil = np.array(G.S.dilation(), dtype=float).reshape(NMAX, NMAX)[:n, :n]
     for i in range(s):
         for j in range(s):
             a = alpha[:, i, j]
             if i == j:
-                T = _self_block(b[:, i], a, n)
+                T = _self_block(b[:, i], a, n, G.S)
                 M[:, i, :, i, :] += w[:, i, i, None, None] * T
                 if cumulants:  # the c_i terms of (C7) in the leading block, as in (46)
-                    f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, i], 0.5, a)
-                    f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, i], 0.5, a)
+                    f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, i], 0.5, a, G.PV)
+                    f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, i], 0.5, a, G.PV)
                     M[:, i, 0, i, 0] += w[:, i, i] * (f1[1] + f1[2] + f2[1] + f2[2]) * c[:, i]
                 continue
             mu_ji = m[:, j] / (m[:, i] + m[:, j])
             mu_ij = m[:, i] / (m[:, i] + m[:, j])
-            T1, T2 = _pair_blocks(b[:, i], b[:, j], mu_ji, mu_ij, a, n)
+            T1, T2 = _pair_blocks(b[:, i], b[:, j], mu_ji, mu_ij, a, n, G.S)
             M[:, i, :, i, :] += w[:, i, j, None, None] * T1
             M[:, i, :, j, :] += w[:, i, j, None, None] * T2
             if cumulants:  # (C7)-(C8): c_j in the first slot, c_i in the second
-                f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, j], mu_ji, a)
-                f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, j], mu_ji, a)
+                f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, j], mu_ji, a, G.PV)
+                f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, j], mu_ji, a, G.PV)
                 M[:, i, 0, i, 0] += w[:, i, j] * f1[2] * c[:, j]
                 M[:, i, 0, j, 0] += w[:, i, j] * f2[1] * c[:, i]
         # non-collisional terms D: time derivative through T, and the thermostat
         xi = kappa * zeta
-        M[:, i, :, i, :] += ((2.0 * zeta - 0.5 * xi)[:, None, None] * np.diag(norms)
+        tz = 2.0 * zeta if dim == 3 else (dim + 1) / 2.0 * zeta  # -T d_T f^(1) on f^(1): (d+1)/2
+        M[:, i, :, i, :] += ((tz - 0.5 * xi)[:, None, None] * np.diag(norms)
                              + 0.5 * zeta[:, None, None] * dil)
     rhs = np.zeros((P, s, n))
     rhs[:, :, 0] = 1.0 / gamma
     if dens is not None and np.any(dens > 0):
-        # (B7) projected on V_xV_yS_p: - sum_j Lambda~^p_ij, T_i Lambda~^p_ij = n_j sigma^3 chi lambda_p
+        # (B7) projected on V_xV_yS_p: - sum_j Lambda~^p_ij, T_i Lambda~^p_ij = n_j sigma^d chi lambda_p
         for i in range(s):
             for j in range(s):
                 mu_ji = m[:, j] / (m[:, i] + m[:, j])
-                lam = np.array(np.broadcast_arrays(*_E.lambda_sonine(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
+                lam = np.array(np.broadcast_arrays(*G.E.lambda_sonine(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
                                dtype=float)[:n].T  # (P, n)
-                rhs[:, i, :] -= (dens * x[:, j] * sig[:, i, j] ** 3 * chi[:, i, j] / gamma[:, i])[:, None] * lam
+                rhs[:, i, :] -= (dens * x[:, j] * sig[:, i, j] ** dim * chi[:, i, j] / gamma[:, i])[:, None] * lam
     return M.reshape(P, s * n, s * n), rhs.reshape(P, s * n)
 
 
@@ -179,14 +177,16 @@ def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True,
 BLOCK = 16384
 
 
-def _transfer_terms(m, x, d, chi, alpha, gamma, c, dens):
+def _transfer_terms(m, x, d, chi, alpha, gamma, c, dens, dim=3):
     """The N-independent parts of (50) and (36), vectorized over points.
 
     Returns (kco, bulk, p_star): :math:`\\eta^c = n\\sum_i kco_i\\eta^k_i + n^2\\,bulk\\,\\nu_{ref}` with
     :math:`kco_i = \\sum_j\\chi_{ij}\\sigma_{ij}^3(1+\\alpha_{ij})[x_jk_i + \\ldots]` over all ordered pairs
     (``collisional_viscosity_pair``'s docstring); only X_{i,0} enters at any order.  Zero where n = 0.
+    ``dim``: the dimension d (sigma_ij^d, and its generated pairs module).
     """
     P, s = m.shape
+    PV = _generated(dim).PV
     b = m / (2.0 * gamma)
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
     kco = np.zeros((P, s))
@@ -197,21 +197,21 @@ def _transfer_terms(m, x, d, chi, alpha, gamma, c, dens):
         for j in range(s):
             mu_ji = m[:, j] / (m[:, i] + m[:, j])
             a = alpha[:, i, j]
-            ki, kj, k0, kci, kcj = np.broadcast_arrays(*_PV.collisional_viscosity_pair(b[:, i], b[:, j], mu_ji, a))
-            pre = chi[:, i, j] * sig[:, i, j] ** 3 * (1.0 + a)
+            ki, kj, k0, kci, kcj = np.broadcast_arrays(*PV.collisional_viscosity_pair(b[:, i], b[:, j], mu_ji, a))
+            pre = chi[:, i, j] * sig[:, i, j] ** dim * (1.0 + a)
             kco[:, i] += pre * x[:, j] * ki
             kco[:, j] += pre * x[:, i] * kj
             bulk += pre * m[:, i] * mu_ji * sig[:, i, j] * x[:, i] * x[:, j] * (k0 + kci * c[:, i] + kcj * c[:, j])
-            pp = np.broadcast_to(_PV.pressure_pair(b[:, i], b[:, j], mu_ji, a), (P,))
+            pp = np.broadcast_to(PV.pressure_pair(b[:, i], b[:, j], mu_ji, a), (P,))
             p_c += dens * pre * m[:, i] * mu_ji * x[:, i] * x[:, j] * pp
     kco = np.where(dense[:, None], kco, 0.0)
     bulk = np.where(dense, bulk, 0.0)
     return kco, bulk, 1.0 + np.where(dense, p_c, 0.0)
 
 
-def _transfer(m, x, d, chi, alpha, gamma, c, dens, etai, nu_ref):
+def _transfer(m, x, d, chi, alpha, gamma, c, dens, etai, nu_ref, dim=3):
     """(eta_c*, p*) of (50), (36) at every point, for the species' kinetic viscosities ``etai``."""
-    kco, bulk, p_star = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens)
+    kco, bulk, p_star = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens, dim)
     return dens * np.sum(kco * etai, axis=1) + dens**2 * bulk * nu_ref, p_star
 
 
@@ -223,13 +223,13 @@ class _System:
     its first n rows: ``sonine="auto"`` assembles once and solves order after order.
     """
 
-    def __init__(self, m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, nmax, cumulants, level):
+    def __init__(self, m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, nmax, cumulants, level, dim=3):
         P, s = m.shape
         self.s, self.nmax, self.x, self.gamma, self.nu_ref, self.dens = s, nmax, x, gamma, nu_ref, dens
-        M, r = sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, nmax, cumulants, dens)
+        M, r = sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, nmax, cumulants, dens, dim)
         self.M = M.reshape(P, s, nmax, s, nmax)
         self.r = r.reshape(P, s, nmax)
-        self.transfer = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens) if level >= 2 else None
+        self.transfer = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens, dim) if level >= 2 else None
 
     def solve(self, n, rows=None):
         """(eta_k_i (R, s), eta_c (R,) or None, singular (R,)) at order n for the points ``rows`` (default all)."""
@@ -268,17 +268,19 @@ class _System:
 
 
 def _inputs(mixture, thermostat, K, st):
+    """The solver's arrays at every point, and ``dim`` (the mixture's dimension), last."""
     _viscosity._require_kernel_dimension(mixture, SONINE_DIMENSIONS)
+    dim = _dimension(mixture)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     gamma = np.reshape(st.gamma, (P, s)).astype(float)
     c = np.reshape(st.c, (P, s)).astype(float) if K >= 2 else np.zeros((P, s))
-    nu_ref = _nu_ref(m, d, mixture.reference)
+    nu_ref = _nu_ref(m, d, mixture.reference, dim)
     zeta = np.reshape(st.zeta, (P,)) * nu_ref  # zeta^(0)/n at T = 1
     kappa = np.full(P, THERMOSTATS[thermostat])
-    dens = _density(x, d, phi)
+    dens = _density(x, d, phi, dim)
     ok = np.all(np.isfinite(gamma), axis=1) & np.isfinite(zeta)
-    return m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok
+    return m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok, dim
 
 
 def _solve(mixture, n, thermostat, K, st):
@@ -298,7 +300,7 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
     again at the next order only while it has not converged.  ``engine``: "python" (NumPy, stacked
     solves) or "numba" (compiled, per point: :mod:`granvisc._sonine_numba`).
     """
-    m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok = _inputs(mixture, thermostat, K, st)
+    m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok, dim = _inputs(mixture, thermostat, K, st)
     P, s = m.shape
     if engine == "numba":
         idx = np.flatnonzero(ok)
@@ -311,7 +313,7 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
         unconverged = np.zeros(P, dtype=bool)
         if idx.size:
             out = _solve_orders_numba(m[idx], x[idx], d[idx], chi[idx], alpha[idx], gamma[idx], c[idx], zeta[idx],
-                                      kappa[idx], dens[idx], nu_ref[idx], sonine, rtol, K >= 2, level)
+                                      kappa[idx], dens[idx], nu_ref[idx], sonine, rtol, K >= 2, level, dim)
             for arr, v in zip((etai, eta_c, p_star, singular, order, error, unconverged), out):
                 arr[idx] = v
         error[~np.isfinite(error)] = np.nan
@@ -330,7 +332,7 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
     for lo in range(0, idx.size, BLOCK):
         blk = idx[lo:lo + BLOCK]
         sysm = _System(m[blk], x[blk], d[blk], chi[blk], alpha[blk], gamma[blk], c[blk], zeta[blk], kappa[blk],
-                       dens[blk], nu_ref[blk], nmax, K >= 2, level)
+                       dens[blk], nu_ref[blk], nmax, K >= 2, level, dim)
         if sysm.transfer is not None:
             p_star[blk] = sysm.transfer[2]
 
@@ -459,7 +461,8 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
     status = np.where(out["unconverged"], status | _st.SONINE_UNCONVERGED, status)
     eta_k = out["eta_k"]
     if level == 2:
-        eta_c = np.where(_density(*_flat(mixture)[1:3], _flat(mixture)[5]) > 0, out["eta_c"], 0.0)
+        fl = _flat(mixture)
+        eta_c = np.where(_density(fl[1], fl[2], fl[5], _dimension(mixture)) > 0, out["eta_c"], 0.0)
         eta = eta_k + eta_c
     else:
         eta_c = eta = np.full(eta_k.shape, np.nan)
