@@ -201,6 +201,6 @@ def test_compiled_and_numpy_engines_agree_for_disks():
         b = GS.shear_viscosity_sonine(mix, sonine, cumulants=cumulants, engine="python", state=st, rtol=1e-5)
         np.testing.assert_array_equal(a.sonine, b.sonine)
         for k in ("eta", "eta_kinetic", "eta_kinetic_species", "eta_collisional", "pressure"):
-            # compiled vs NumPy pair cores and elimination vs LAPACK: rounding (measured <= 4e-16);
+            # compiled vs NumPy pair cores and elimination vs LAPACK: rounding (measured <= 7e-15);
             # 1e-10 as in tests/test_sonine_api.py (high-order elements cancel to ~1e-12)
             np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-10, equal_nan=True)
