@@ -40,6 +40,14 @@ Conventions:
   projections would carry O(c_i) fourth-moment terms) use Maxwellian references, and
   a_{i,3..K} enter only through gamma_i and zeta^(0).  At N = 1 with a bool, today's (46).
 
+Hard disks (``Mixture(..., dimension=2)``, issue 12): the same system with the d = 2 generated
+modules (``sonine_d2``, ``sonine_enskog_d2``, ``pairs_d2``; the same names, arguments and outputs),
+:math:`\\sigma_{ij}^{d-1}` for :math:`\\sigma_{ij}^2` in the collision frequencies,
+:math:`\\sigma_{ij}^d` for :math:`\\sigma_{ij}^3` in the shift and transfer terms, and
+:math:`\\tfrac{d+1}2\\zeta^{(0)}` for the :math:`2\\zeta^{(0)}` of D; the dimension is passed down
+explicitly (``dim``, from ``mixture.dimension``), and the d = 3 path performs the same floating-point
+operations as before.
+
 The library never imports SymPy; everything here is NumPy, vectorized over parameter points.
 """
 

@@ -71,11 +71,20 @@ def test_dilute_elastic_disks_converge_to_gass():
 def test_order_one_matches_the_first_sonine_kernel(cumulants, thermostat):
     # the order-1 system of granvisc.sonine ((d+1)/2 zeta N_0 + 1/2 zeta dil_00 - 1/2 xi = -(zeta + xi)/2)
     # against the kernel's (46) for disks, a different code path; 1e-13: rounding of two evaluations
-    mix = gv.Mixture(**BINARY)
+    # unequal sizes, so that every sigma^(d-1) (collision frequencies) and sigma^d (shift term (49),
+    # transfer (50), pressure (36)) is seen
+    kw = dict(BINARY)
+    kw["diameters"] = (1.4, 1.0)
+    mix = gv.Mixture(**kw)
     ref = gv.shear_viscosity(mix, thermostat=thermostat, cumulants=cumulants, engine="python")
     ek, eks, _ = GS.kinetic_viscosity_sonine(mix, 1, thermostat, cumulants)
     assert float(ek) == pytest.approx(float(ref.eta_kinetic), rel=1e-13, abs=0)
     np.testing.assert_allclose(eks, ref.eta_kinetic_species, rtol=1e-13)
+    # a SonineState makes shear_viscosity_sonine solve order 1 itself (no delegation to the kernel)
+    st = GS.homogeneous_state_sonine(mix, 2 if cumulants else 0, engine="python")
+    own = GS.shear_viscosity_sonine(mix, 1, thermostat, cumulants, engine="python", state=st)
+    for k in ("eta", "eta_kinetic", "eta_collisional", "pressure"):
+        assert float(getattr(own, k)) == pytest.approx(float(getattr(ref, k)), rel=1e-13, abs=0), k
 
 
 def test_order_one_maxwellian_free_cooling_closed_form():
