@@ -1,4 +1,4 @@
-# Table of contents: the seven chapters of issue 4, and the Sonine-order chapter after the results.
+# Table of contents: the seven chapters of issue 4, the Sonine-order and hard-disk chapters after the results.
 format: jb-book
 root: intro
 options:
@@ -10,6 +10,7 @@ chapters:
   - file: verification
   - file: results
   - file: sonine
+  - file: disks
   - file: performance
   - file: api/index
     sections:
