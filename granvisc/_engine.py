@@ -108,6 +108,11 @@ def _kernel_modules(dimension: int = 3, compile: bool = True):
             if not inspect.isfunction(value):
                 continue
             if value.__module__ == name:  # defined here: compiled with this twin's globals
+                if dimension != 3:
+                    # Numba's disk cache keys a function by its file, qualified name and bytecode, not by
+                    # its globals (DIM, the bound generated functions): a twin of another dimension needs
+                    # a name of its own, or the two would load each other's machine code
+                    value.__qualname__ += DIMENSION_SUFFIX[dimension]
                 setattr(mod, attr, njit(value, plain, extra))
             elif value.__module__ in twins:  # imported from a kernel module before: that twin's function
                 setattr(mod, attr, compiled[(value.__module__, value.__name__)])

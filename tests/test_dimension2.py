@@ -135,3 +135,30 @@ def test_contact_values_of_disks():
         gv.Mixture(phi=0.85, alpha=0.9, dimension=2)
     # a disk mixture's area fraction: n = phi/((pi/4) sum x sigma^2)
     assert mix.number_density == pytest.approx(0.3 / (math.pi / 4), rel=1e-15)
+
+
+@pytest.mark.numba
+def test_numba_engine_disks_and_spheres_in_one_process():
+    """The compiled d = 2 and d = 3 kernels are twins of one source: each must keep its own machine code.
+
+    Numba's disk cache keys a function by file, name and bytecode (not by the globals that make a
+    twin 2-d), so a shared name would hand one dimension the other's code.  Run both dimensions,
+    compiled and plain, in a fresh process twice (so the second run loads from the cache).
+    Tolerance: the two engines differ only by libm rounding (~1e-15).
+    """
+    import subprocess
+    import sys
+
+    code = (
+        "import granvisc as gv, numpy as np\n"
+        "for d in (2, 3, 2):\n"
+        "    m = gv.Mixture(phi=[0.0, 0.2, 0.4], alpha=0.8, masses=[4.0, 1.0], diameters=[1.0, 1.5],"
+        " fractions=[0.5, 0.5], dimension=d)\n"
+        "    a = gv.shear_viscosity(m, engine='numba').eta\n"
+        "    b = gv.shear_viscosity(m, engine='python').eta\n"
+        "    assert np.allclose(a, b, rtol=1e-12, atol=0), (d, a, b)\n"
+        "print('ok')\n"
+    )
+    for _ in range(2):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+        assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
