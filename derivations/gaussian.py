@@ -78,6 +78,30 @@ def _monomial_factor(ky, lg):
     return sp.Rational(sp.nsimplify(fy * ang))
 
 
+def split_linear_in_cumulants(P, R, domain, ic):
+    """(P_0, P_1, P_2) with P = P_0 + c_1P_1 + c_2P_2 for a polynomial P of the ring ``R``.
+
+    The cumulants c_1, c_2 are generators of the coefficient ``domain`` at the indices ``ic``;
+    terms of degree >= 2 in them are dropped (first Sonine, linearised).  Shared by the
+    component engine (:class:`Space`) and the symbolic-d route (:mod:`derivations.symbolic_d`).
+    """
+    parts = [R.zero, R.zero, R.zero]
+    for monom, coeff in P.terms():
+        acc = [domain.zero] * 3
+        for cm, cc in coeff.terms():
+            k1, k2 = cm[ic[0]], cm[ic[1]]
+            if k1 + k2 > 1:
+                continue
+            k = 1 if k1 else (2 if k2 else 0)
+            cm = list(cm)
+            cm[ic[0]] = cm[ic[1]] = 0
+            acc[k] += domain({tuple(cm): cc})
+        for k in range(3):
+            if acc[k]:
+                parts[k] += R({monom: acc[k]})
+    return tuple(parts)
+
+
 class Space:
     """The ring, the velocity vectors and the Gaussian integral of one dimension d.
 
@@ -139,23 +163,7 @@ class Space:
 
         Terms of degree >= 2 in the cumulants are dropped (first Sonine, linearised).
         """
-        R = self.R
-        ic = (PARAMS.index(c1), PARAMS.index(c2))
-        parts = [R.zero, R.zero, R.zero]
-        for monom, coeff in P.terms():
-            acc = [DOMAIN.zero, DOMAIN.zero, DOMAIN.zero]
-            for cm, cc in coeff.terms():
-                d1, d2 = cm[ic[0]], cm[ic[1]]
-                if d1 + d2 > 1:
-                    continue
-                k = 1 if d1 else (2 if d2 else 0)
-                cm = list(cm)
-                cm[ic[0]] = cm[ic[1]] = 0
-                acc[k] += DOMAIN({tuple(cm): cc})
-            for k in range(3):
-                if acc[k]:
-                    parts[k] += R({monom: acc[k]})
-        return tuple(parts)
+        return split_linear_in_cumulants(P, self.R, DOMAIN, (PARAMS.index(c1), PARAMS.index(c2)))
 
     def integrate(self, P):
         """:math:`\\int d^dV_1d^dV_2\\,e^{-b_1V_1^2-b_2V_2^2}P` for a ring polynomial P free of u, s, t.

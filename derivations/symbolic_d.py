@@ -46,7 +46,7 @@ from functools import lru_cache
 import sympy as sp
 from sympy.polys.rings import ring
 
-from .gaussian import Bi
+from .gaussian import Bi, split_linear_in_cumulants
 from .symbols import alpha, b1, b2, c1, c2, mu
 
 #: the dimension, symbolic
@@ -151,22 +151,7 @@ PREFACTOR = sp.pi ** ((d - 1) / 2) / sp.gamma(d / 2)
 
 def split_cumulants(P):
     """(P_0, P_1, P_2) with P = P_0 + c_1P_1 + c_2P_2, products of cumulants dropped."""
-    ic = (PARAMS.index(c1), PARAMS.index(c2))
-    parts = [R.zero, R.zero, R.zero]
-    for monom, coeff in P.terms():
-        acc = [DOMAIN.zero] * 3
-        for cm, cc in coeff.terms():
-            k1, k2 = cm[ic[0]], cm[ic[1]]
-            if k1 + k2 > 1:
-                continue
-            k = 1 if k1 else (2 if k2 else 0)
-            cm = list(cm)
-            cm[ic[0]] = cm[ic[1]] = 0
-            acc[k] += DOMAIN({tuple(cm): cc})
-        for k in range(3):
-            if acc[k]:
-                parts[k] += R({monom: acc[k]})
-    return tuple(parts)
+    return split_linear_in_cumulants(P, R, DOMAIN, (PARAMS.index(c1), PARAMS.index(c2)))
 
 
 def _triple(P, factor):
