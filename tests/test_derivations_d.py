@@ -29,6 +29,10 @@ from granvisc._generated import pairs as P3
 from granvisc._generated import pairs_d2 as P
 from granvisc._generated import pairs_d2_mp as Q
 
+import _pair_mc
+from _pair_mc import check as _check
+from _pair_mc import dxy as _dxy
+
 D = 2  # the dimension of the generated modules under test
 
 
@@ -186,72 +190,20 @@ def test_d2_modules_have_the_3d_interface(pair):
 
 
 # ------------------------------------------------------------------------------ Monte Carlo of the definitions
-N_SAMPLES = 4_000_000  # in chunks (as tests/test_quadrature.py); the standard errors are then 0.1-3 % of each integral (asserted in _check)
-CHUNK = 500_000
 PARAMS = [
     (0.7, 1.9, 0.35, 0.8),
     (1.3, 0.6, 0.65, 0.55),
 ]
 
 
-def _sonine(b, V):
-    """Coefficient of c in the 2-d Sonine factor: (b^2 V^4 - (d+2) b V^2 + d(d+2)/4)/4 = (b^2V^4 - 4bV^2 + 2)/4."""
-    v2 = np.sum(V * V, axis=1)
-    return 0.25 * (b * b * v2 * v2 - 4 * b * v2 + 2.0)
 
 
-def _grad_weights(b, V, S):
-    """d/dV_x of the first-Sonine Phi over Phi (2-d): value and c-coefficient."""
-    return -2 * b * V[:, 0], -2 * b * V[:, 0] * S + 0.25 * (4 * b * b * np.sum(V * V, 1) - 8 * b) * V[:, 0]
 
 
-def monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed):
-    """2 pi <f> for each per-sample integrand f(sample), with standard errors (planar collisions).
-
-    Velocities from the 2-d Maxwellians (<V_a^2> = 1/(2b) per component), sigma uniform on the
-    unit circle (total angle 2 pi), the collision rule (3) applied literally.
-    """
-    rng = np.random.default_rng(seed)
-    tot = tot2 = None
-    n = 0
-    while n < N_SAMPLES:
-        V1 = rng.normal(scale=np.sqrt(0.5 / b_i), size=(CHUNK, 2))
-        V2 = rng.normal(scale=np.sqrt(0.5 / b_j), size=(CHUNK, 2))
-        th = rng.uniform(0, 2 * np.pi, size=CHUNK)
-        s = np.stack([np.cos(th), np.sin(th)], 1)
-        sg = np.sum(s * (V1 - V2), axis=1)
-        smp = {
-            "V1": V1, "V2": V2, "s": s, "sg": sg, "rate": np.where(sg > 0, sg, 0.0),
-            "V1p": V1 - (mu_ji * (1 + alpha) * sg)[:, None] * s,
-            "S1": _sonine(b_i, V1), "S2": _sonine(b_j, V2),
-        }
-        vals = np.array([np.broadcast_to(f, (CHUNK,)) for f in integrands(smp)])
-        tot = vals.sum(1) if tot is None else tot + vals.sum(1)
-        tot2 = (vals**2).sum(1) if tot2 is None else tot2 + (vals**2).sum(1)
-        n += CHUNK
-    mean = tot / n
-    se = np.sqrt(np.maximum(tot2 / n - mean**2, 0) / (n - 1))
-    return 2 * np.pi * mean, 2 * np.pi * se
 
 
-def _check(name, generated, factor, mc, scale):
-    """generated[k] == factor * mc[k] within 5 standard errors (a false alarm once in ~10^6 checks).
-
-    The Monte Carlo must resolve 3 % of ``scale`` for the c = 0 term and 30 % of the larger of the
-    coefficient and a fifth of ``scale`` for the cumulant coefficients (heavy-tailed Sonine weights;
-    their exact check is test_cumulant_terms_are_the_sonine_operator), so a wrong form cannot pass.
-    """
-    mean, se = mc
-    for k, g in enumerate(generated):
-        est, err = factor * mean[k], abs(factor) * se[k]
-        floor = 0.03 * scale if k == 0 else 0.3 * max(abs(g), 0.2 * scale)
-        assert err < floor, f"{name}[{k}]: Monte Carlo too noisy to test ({err} vs {floor})"
-        assert abs(g - est) < 5 * err + 1e-12 * scale, f"{name}[{k}]: generated {g} vs Monte Carlo {est} +- {err}"
 
 
-def _dxy(smp):
-    V1, V1p = smp["V1"], smp["V1p"]
-    return smp["rate"] * (V1p[:, 0] * V1p[:, 1] - V1[:, 0] * V1[:, 1])
 
 
 @pytest.mark.parametrize("k", range(len(PARAMS)))
@@ -640,3 +592,12 @@ def test_dense_one_species_against_the_d_dimensional_enskog_forms(d, mod, alpha,
     # the same rational functions evaluated two ways: rounding only
     assert got[1] == pytest.approx(ek, rel=1e-12)
     assert got[0] == pytest.approx(e, rel=1e-12)
+
+
+def monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed):
+    """The planar (d = 2) Monte Carlo of tests/_pair_mc.py."""
+    return _pair_mc.monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed, d=2)
+
+
+def _grad_weights(b, V, S):
+    return _pair_mc.grad_weights(b, V, S, d=2)

@@ -16,8 +16,11 @@ import pytest
 from granvisc._generated import pairs as P
 from granvisc._generated import pairs_mp as Q
 
-N_SAMPLES = 4_000_000  # in chunks; standard errors are then 0.1-2 % of each integral
-CHUNK = 500_000
+from _pair_mc import check as _check
+from _pair_mc import dxy as _dxy
+from _pair_mc import grad_weights as _grad_weights
+from _pair_mc import monte_carlo
+
 PARAMS = [
     (0.7, 1.9, 0.35, 0.8),
     (1.3, 0.6, 0.65, 0.55),
@@ -25,66 +28,14 @@ PARAMS = [
 ]
 
 
-def _sonine(b, V):
-    """Coefficient of c in the Sonine factor of (43): (b^2 V^4 - 5 b V^2 + 15/4)/4."""
-    v2 = np.sum(V * V, axis=1)
-    return 0.25 * (b * b * v2 * v2 - 5 * b * v2 + 3.75)
 
 
-def monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed):
-    """4 pi <f> for each per-sample integrand f(sample), with standard errors.
-
-    ``integrands(smp)`` returns a list of arrays; ``smp`` holds V1, V2 (Maxwellian
-    samples), s (uniform unit vectors), sg = s.g, V1p (post-collision V1 by (3)),
-    S1, S2 (Sonine weights).
-    """
-    rng = np.random.default_rng(seed)
-    tot = tot2 = None
-    n = 0
-    while n < N_SAMPLES:
-        V1 = rng.normal(scale=np.sqrt(0.5 / b_i), size=(CHUNK, 3))
-        V2 = rng.normal(scale=np.sqrt(0.5 / b_j), size=(CHUNK, 3))
-        s = rng.normal(size=(CHUNK, 3))
-        s /= np.linalg.norm(s, axis=1, keepdims=True)
-        sg = np.sum(s * (V1 - V2), axis=1)
-        smp = {
-            "V1": V1, "V2": V2, "s": s, "sg": sg, "rate": np.where(sg > 0, sg, 0.0),
-            "V1p": V1 - (mu_ji * (1 + alpha) * sg)[:, None] * s,
-            "S1": _sonine(b_i, V1), "S2": _sonine(b_j, V2),
-        }
-        vals = np.array([np.broadcast_to(f, (CHUNK,)) for f in integrands(smp)])
-        tot = vals.sum(1) if tot is None else tot + vals.sum(1)
-        tot2 = (vals**2).sum(1) if tot2 is None else tot2 + (vals**2).sum(1)
-        n += CHUNK
-    mean = tot / n
-    se = np.sqrt(np.maximum(tot2 / n - mean**2, 0) / (n - 1))
-    return 4 * np.pi * mean, 4 * np.pi * se
 
 
-def _check(name, generated, factor, mc, scale):
-    """generated[k] == factor * mc[k] within 5 standard errors.
-
-    The Monte Carlo must resolve 3 % of ``scale`` for the c = 0 term (k = 0) and
-    30 % of the larger of the coefficient and a fifth of ``scale`` for the
-    cumulant coefficients (their Sonine weights have heavy tails); the exact
-    check of those coefficients is :func:`test_cumulant_terms_are_the_sonine_operator`.
-    """
-    mean, se = mc
-    for k, g in enumerate(generated):
-        est, err = factor * mean[k], abs(factor) * se[k]
-        floor = 0.03 * scale if k == 0 else 0.3 * max(abs(g), 0.2 * scale)
-        assert err < floor, f"{name}[{k}]: Monte Carlo too noisy to test ({err} vs {floor})"
-        assert abs(g - est) < 5 * err + 1e-12 * scale, f"{name}[{k}]: generated {g} vs Monte Carlo {est} +- {err}"
 
 
-def _dxy(smp):
-    V1, V1p = smp["V1"], smp["V1p"]
-    return smp["rate"] * (V1p[:, 0] * V1p[:, 1] - V1[:, 0] * V1[:, 1])
 
 
-def _grad_weights(b, V, S):
-    """d/dV_x of the first-Sonine Phi over Phi: value and c-coefficient (43)."""
-    return -2 * b * V[:, 0], -2 * b * V[:, 0] * S + 0.25 * (4 * b * b * np.sum(V * V, 1) - 10 * b) * V[:, 0]
 
 
 @pytest.mark.parametrize("k", range(len(PARAMS)))
