@@ -162,3 +162,29 @@ def test_numba_engine_disks_and_spheres_in_one_process():
     for _ in range(2):
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
         assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def nu_per_n(mix):
+    """nu/n of the reduced units (61) for disks, sqrt(pi) sigma_ab v0 at T = 1 (finite at phi = 0)."""
+    a, b = mix.reference
+    sig = 0.5 * (float(mix.diameters[a]) + float(mix.diameters[b]))
+    return math.sqrt(math.pi) * sig * math.sqrt(2.0 * (1.0 / float(mix.masses[a]) + 1.0 / float(mix.masses[b])))
+
+
+@pytest.mark.parametrize("sonine", [1, 2, 4, 6])
+def test_tracer_limit_of_disks(sonine):
+    """x1 -> 0: the mixture is pure species 2 (O(x1) corrections, x1 = 1e-9), dilute and dense.
+
+    The reduced units differ (nu of the pair (1, 2) against nu of species 2 alone), so eta/nu
+    is compared: eta = eta* T/(nu/n) at the same n and T.  Tolerance: O(x1) = 1e-9 times
+    O(10) coefficients.
+    """
+    for phi in (0.0, 0.3):
+        tr = gv.Mixture(mass_ratio=3.0, size_ratio=1.2, x1=1e-9, phi=phi, alpha=0.8, dimension=2)
+        pure = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=phi, alpha=0.8, dimension=2)
+        et = float(gv.shear_viscosity(tr, sonine=sonine).eta) / nu_per_n(tr)
+        ep = float(gv.shear_viscosity(pure, sonine=sonine).eta) / nu_per_n(pure)
+        assert et == pytest.approx(ep, rel=1e-7), phi
+        # the tracer's temperature is finite and the solvent's is the mixture's
+        g = gv.homogeneous_state(tr).gamma
+        assert np.all(np.isfinite(g)) and float(g[1]) == pytest.approx(1.0, abs=1e-8)
