@@ -144,7 +144,10 @@ def _assert_engines_agree(mix):
     # rounding floor, where 1e-16 differences in F move the root by cond(J) * 1e-16 ~ 1e-13: 1e-10
     # leaves three decades of margin, and is far below any physical tolerance
     np.testing.assert_allclose(rp.eta[ok], rn.eta[ok], rtol=1e-10)
-    np.testing.assert_allclose(rp.gamma[ok], rn.gamma[ok], rtol=1e-10)
+    # gamma_i = T_i/T are fractions of T = 1: at the far-out points a light, rare species can have
+    # gamma_i ~ 1e-5, where the 1e-15 absolute rounding floor of the root is 1e-10 relative; the
+    # absolute floor 1e-13 (the Newton's stopping level) covers that and nothing larger
+    np.testing.assert_allclose(rp.gamma[ok], rn.gamma[ok], rtol=1e-10, atol=1e-13)
     return ok
 
 
