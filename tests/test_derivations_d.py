@@ -29,9 +29,6 @@ from granvisc._generated import pairs as P3
 from granvisc._generated import pairs_d2 as P
 from granvisc._generated import pairs_d2_mp as Q
 
-import _pair_mc
-from _pair_mc import check as _check
-from _pair_mc import dxy as _dxy
 
 D = 2  # the dimension of the generated modules under test
 
@@ -190,83 +187,13 @@ def test_d2_modules_have_the_3d_interface(pair):
 
 
 # ------------------------------------------------------------------------------ Monte Carlo of the definitions
+# The d = 2 pair functions against a planar Monte Carlo of their defining integrals: the d-parametrized
+# tests of tests/test_quadrature.py (test_cooling_and_fourth_moment, test_tau_and_lambda,
+# test_collisional_transfer, ids d2-*).  The parameter sets are theirs (its first two).
 PARAMS = [
     (0.7, 1.9, 0.35, 0.8),
     (1.3, 0.6, 0.65, 0.55),
 ]
-
-
-
-
-
-
-
-
-
-
-
-
-@pytest.mark.parametrize("k", range(len(PARAMS)))
-def test_cooling_and_fourth_moment_d2(k):
-    b_i, b_j, mu_ji, alpha = PARAMS[k]
-
-    def integrands(smp):
-        V1, V1p, r = smp["V1"], smp["V1p"], smp["rate"]
-        d2 = r * (np.sum(V1p**2, 1) - np.sum(V1**2, 1))
-        d4 = r * (np.sum(V1p**2, 1) ** 2 - np.sum(V1**2, 1) ** 2)
-        return [d2, d2 * smp["S1"], d2 * smp["S2"], d4, d4 * smp["S1"], d4 * smp["S2"]]
-
-    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 210 + k)
-    # zeta_i pair term: -(m_i/(d T_i)) int V^2 J = -(2 b_i/d) x core
-    z = P.cooling_rate_pair(b_i, b_j, mu_ji, alpha)
-    _check("cooling_rate_pair", z, -2 * b_i / D, (mean[:3], se[:3]), abs(z[0]) + 1 / np.sqrt(b_i))
-    # the fourth moment W from the cumulant-equation term e = (2 b_i)^2/(2 d (d+2)) W + zeta part
-    e = P.cumulant_equation_pair(b_i, b_j, mu_ji, alpha)
-    kk = (2 * b_i) ** 2 / (2 * D * (D + 2))
-    W = ((e[0] - z[0]) / kk, (e[1] - z[0] / 2 - z[1]) / kk, (e[2] - z[2]) / kk)
-    _check("fourth moment (cumulant_equation_pair)", W, 1.0, (mean[3:], se[3:]), abs(W[0]) + b_i**-1.5)
-
-
-@pytest.mark.parametrize("k", range(len(PARAMS)))
-def test_tau_and_lambda_d2(k):
-    b_i, b_j, mu_ji, alpha = PARAMS[k]
-
-    def integrands(smp):
-        V1, V2, dxy = smp["V1"], smp["V2"], _dxy(smp)
-        a = dxy * V1[:, 0] * V1[:, 1]  # h_i in the first slot (47)
-        b = dxy * V2[:, 0] * V2[:, 1]  # h_j in the second slot (48)
-        D2, D2c = _grad_weights(b_j, V2, smp["S2"])
-        lam = dxy * smp["s"][:, 1]  # (C2): sigma_y and d f_j / dV_2x
-        return [a, 0.0, a * smp["S2"], b, b * smp["S1"], 0.0, lam * D2, lam * D2 * smp["S1"], lam * D2c]
-
-    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 220 + k)
-    ta = P.tau_first_slot_pair(b_i, b_j, mu_ji, alpha)
-    _check("tau_first_slot_pair", ta, -4 * b_i**2, (mean[0:3], se[0:3]), abs(ta[0]))
-    tb = P.tau_second_slot_pair(b_i, b_j, mu_ji, alpha)
-    _check("tau_second_slot_pair", tb, -4 * b_i**2 * mu_ji / (1 - mu_ji), (mean[3:6], se[3:6]), abs(ta[0]))
-    lam = P.lambda_pair(b_i, b_j, mu_ji, alpha)
-    _check("lambda_pair (and its vanishing cumulant terms)", (lam, 0.0, 0.0), -2 * b_i, (mean[6:], se[6:]), abs(lam))
-
-
-@pytest.mark.parametrize("k", range(len(PARAMS)))
-def test_collisional_transfer_d2(k):
-    b_i, b_j, mu_ji, alpha = PARAMS[k]
-
-    def integrands(smp):
-        V1, V2, s, sg = smp["V1"], smp["V2"], smp["s"], smp["sg"]
-        w = np.where(sg > 0, sg * sg, 0.0)  # Theta(sigma.g) (sigma.g)^2 of (22)
-        wxy = w * s[:, 0] * s[:, 1]
-        D1, D1c = _grad_weights(b_i, V1, smp["S1"])
-        wb = wxy * s[:, 1]  # the shift a sigma sigma_y x of (22)
-        return [w, wxy * V1[:, 0] * V1[:, 1], wxy * V2[:, 0] * V2[:, 1], wb * D1, wb * D1c, wb * D1 * smp["S2"]]
-
-    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 230 + k)
-    pp = P.pressure_pair(b_i, b_j, mu_ji, alpha)
-    _check("pressure_pair", (pp,), 1 / (2 * D), (mean[0:1], se[0:1]), pp)  # 1/d of the trace, times 1/2
-    ki, kj, k0, kci, kcj = P.collisional_viscosity_pair(b_i, b_j, mu_ji, alpha)
-    _check("collisional_viscosity_pair[k_i]", (ki,), 2 * b_i**2 * mu_ji, (mean[1:2], se[1:2]), abs(ki) + abs(kj))
-    _check("collisional_viscosity_pair[k_j]", (kj,), 2 * b_j**2 * (1 - mu_ji), (mean[2:3], se[2:3]), abs(ki) + abs(kj))
-    _check("collisional_viscosity_pair[bulk]", (k0, kci, kcj), -0.5, (mean[3:], se[3:]), abs(k0))
 
 
 # ------------------------------------------------------------------------------ cumulant terms, exactly
@@ -593,11 +520,3 @@ def test_dense_one_species_against_the_d_dimensional_enskog_forms(d, mod, alpha,
     assert got[1] == pytest.approx(ek, rel=1e-12)
     assert got[0] == pytest.approx(e, rel=1e-12)
 
-
-def monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed):
-    """The planar (d = 2) Monte Carlo of tests/_pair_mc.py."""
-    return _pair_mc.monte_carlo(integrands, b_i, b_j, mu_ji, alpha, seed, d=2)
-
-
-def _grad_weights(b, V, S):
-    return _pair_mc.grad_weights(b, V, S, d=2)

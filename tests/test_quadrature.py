@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from granvisc._generated import pairs as P
+from granvisc._generated import pairs_d2 as P2
 from granvisc._generated import pairs_mp as Q
 
 from _pair_mc import check as _check
@@ -26,21 +27,18 @@ PARAMS = [
     (1.3, 0.6, 0.65, 0.55),
     (1.0, 1.0, 0.5, 0.95),
 ]
+#: The pair functions of each dimension (spheres, disks), the parameter sets Monte Carlo-checked in each
+#: (the disks: the first two) and the offset of their seeds (seed = 10, 20, 30 per test + k + offset).
+PAIRS = {3: P, 2: P2}
+CASES = [(3, k) for k in range(len(PARAMS))] + [(2, k) for k in range(2)]
+SEED_OFFSET = {3: 0, 2: 200}
+_ids = [f"d{d}-{k}" for d, k in CASES]
 
 
-
-
-
-
-
-
-
-
-
-
-@pytest.mark.parametrize("k", range(len(PARAMS)))
-def test_cooling_and_fourth_moment(k):
+@pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
+def test_cooling_and_fourth_moment(d, k):
     b_i, b_j, mu_ji, alpha = PARAMS[k]
+    P = PAIRS[d]
 
     def integrands(smp):
         V1, V1p, r = smp["V1"], smp["V1p"], smp["rate"]
@@ -48,30 +46,32 @@ def test_cooling_and_fourth_moment(k):
         d4 = r * (np.sum(V1p**2, 1) ** 2 - np.sum(V1**2, 1) ** 2)
         return [d2, d2 * smp["S1"], d2 * smp["S2"], d4, d4 * smp["S1"], d4 * smp["S2"]]
 
-    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 10 + k)
-    # zeta_i pair term: -(m_i/(3 T_i)) int V^2 J = -(2 b_i/3) x core
+    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 10 + k + SEED_OFFSET[d], d)
+    # zeta_i pair term: -(m_i/(d T_i)) int V^2 J = -(2 b_i/d) x core
     z = P.cooling_rate_pair(b_i, b_j, mu_ji, alpha)
-    _check("cooling_rate_pair", z, -2 * b_i / 3, (mean[:3], se[:3]), abs(z[0]) + 1 / np.sqrt(b_i))
-    # the fourth moment W, recovered from the cumulant-equation term e = (2 b_i)^2/30 W + zeta part
+    _check("cooling_rate_pair", z, -2 * b_i / d, (mean[:3], se[:3]), abs(z[0]) + 1 / np.sqrt(b_i))
+    # the fourth moment W, recovered from the cumulant-equation term e = (2 b_i)^2/(2d(d+2)) W + zeta part
+    # (3-d: /30)
     e = P.cumulant_equation_pair(b_i, b_j, mu_ji, alpha)
-    kk = (2 * b_i) ** 2 / 30
+    kk = (2 * b_i) ** 2 / (2 * d * (d + 2))
     W = ((e[0] - z[0]) / kk, (e[1] - z[0] / 2 - z[1]) / kk, (e[2] - z[2]) / kk)
     _check("fourth moment (cumulant_equation_pair)", W, 1.0, (mean[3:], se[3:]), abs(W[0]) + b_i**-1.5)
 
 
-@pytest.mark.parametrize("k", range(len(PARAMS)))
-def test_tau_and_lambda(k):
+@pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
+def test_tau_and_lambda(d, k):
     b_i, b_j, mu_ji, alpha = PARAMS[k]
+    P = PAIRS[d]
 
     def integrands(smp):
         V1, V2, dxy = smp["V1"], smp["V2"], _dxy(smp)
         a = dxy * V1[:, 0] * V1[:, 1]  # h_i in the first slot (47)
         b = dxy * V2[:, 0] * V2[:, 1]  # h_j in the second slot (48)
-        D2, D2c = _grad_weights(b_j, V2, smp["S2"])
+        D2, D2c = _grad_weights(b_j, V2, smp["S2"], d)
         lam = dxy * smp["s"][:, 1]  # (C2): sigma_y and d f_j / dV_2x
         return [a, 0.0, a * smp["S2"], b, b * smp["S1"], 0.0, lam * D2, lam * D2 * smp["S1"], lam * D2c]
 
-    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 20 + k)
+    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 20 + k + SEED_OFFSET[d], d)
     ta = P.tau_first_slot_pair(b_i, b_j, mu_ji, alpha)
     _check("tau_first_slot_pair", ta, -4 * b_i**2, (mean[0:3], se[0:3]), abs(ta[0]))
     tb = P.tau_second_slot_pair(b_i, b_j, mu_ji, alpha)
@@ -80,21 +80,22 @@ def test_tau_and_lambda(k):
     _check("lambda_pair (and its vanishing cumulant terms)", (lam, 0.0, 0.0), -2 * b_i, (mean[6:], se[6:]), abs(lam))
 
 
-@pytest.mark.parametrize("k", range(len(PARAMS)))
-def test_collisional_transfer(k):
+@pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
+def test_collisional_transfer(d, k):
     b_i, b_j, mu_ji, alpha = PARAMS[k]
+    P = PAIRS[d]
 
     def integrands(smp):
         V1, V2, s, sg = smp["V1"], smp["V2"], smp["s"], smp["sg"]
         w = np.where(sg > 0, sg * sg, 0.0)  # Theta(sigma.g) (sigma.g)^2 of (22)
         wxy = w * s[:, 0] * s[:, 1]
-        D1, D1c = _grad_weights(b_i, V1, smp["S1"])
+        D1, D1c = _grad_weights(b_i, V1, smp["S1"], d)
         wb = wxy * s[:, 1]  # the shift a sigma sigma_y x of (22)
         return [w, wxy * V1[:, 0] * V1[:, 1], wxy * V2[:, 0] * V2[:, 1], wb * D1, wb * D1c, wb * D1 * smp["S2"]]
 
-    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 30 + k)
+    mean, se = monte_carlo(integrands, b_i, b_j, mu_ji, alpha, 30 + k + SEED_OFFSET[d], d)
     pp = P.pressure_pair(b_i, b_j, mu_ji, alpha)
-    _check("pressure_pair", (pp,), 1 / 6, (mean[0:1], se[0:1]), pp)
+    _check("pressure_pair", (pp,), 1 / (2 * d), (mean[0:1], se[0:1]), pp)  # 1/d of the trace, times 1/2
     ki, kj, k0, kci, kcj = P.collisional_viscosity_pair(b_i, b_j, mu_ji, alpha)
     _check("collisional_viscosity_pair[k_i]", (ki,), 2 * b_i**2 * mu_ji, (mean[1:2], se[1:2]), abs(ki) + abs(kj))
     _check("collisional_viscosity_pair[k_j]", (kj,), 2 * b_j**2 * (1 - mu_ji), (mean[2:3], se[2:3]), abs(ki) + abs(kj))
