@@ -1,4 +1,4 @@
-"""Helpers shared by tests/test_sonine.py and tests/test_sonine_dense.py (independent of the code under test)."""
+"""Helpers shared by tests/test_sonine.py, test_sonine_dense.py and test_sonine_d.py (independent of the code under test)."""
 
 import math
 
@@ -8,11 +8,12 @@ import granvisc as gv
 from granvisc._generated import sonine_mp as Q
 
 
-def _elastic_sequence(nmax):
-    """eta_N/eta_1, N = 1..nmax, from the generated exact table at 50 digits."""
+def _elastic_sequence(nmax, mod=Q):
+    """eta_N/eta_1, N = 1..nmax, from the exact table of the generated module ``mod`` (spheres; disks:
+    sonine_d2_mp) at 50 digits."""
     mpmath.mp.dps = 50
-    ne = Q.NMAX_ELASTIC
-    tab = Q.elastic_one_species()
+    ne = mod.NMAX_ELASTIC
+    tab = mod.elastic_one_species()
     M = mpmath.matrix([[tab[p * ne + q] for q in range(ne)] for p in range(ne)])
     out = []
     for n in range(1, nmax + 1):

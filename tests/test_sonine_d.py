@@ -28,6 +28,8 @@ from granvisc._generated import sonine_d2_mp as Q
 from granvisc._generated import sonine_enskog_d2 as E
 from granvisc._generated import sonine_enskog_d2_mp as EQ
 
+from _sonine import _elastic_sequence
+
 N = F.NMAX
 K = E.KMAX
 
@@ -406,20 +408,9 @@ def test_generated_d2_files_are_not_edited():
 
 
 # ------------------------------------------------------------------ dilute elastic disks: the viscosity sequence
-def _elastic_sequence(mod):
-    mpmath.mp.dps = 50
-    ne = mod.NMAX_ELASTIC
-    tab = mod.elastic_one_species()
-    M = mpmath.matrix([[tab[p * ne + q] for q in range(ne)] for p in range(ne)])
-    out = []
-    for n in range(1, ne + 1):
-        x = mpmath.lu_solve(M[:n, :n], mpmath.matrix([1] + [0] * (n - 1)))
-        out.append(x[0] * M[0, 0])
-    return out, M[0, 0]
-
-
 def test_elastic_disks_converge_to_gass():
-    seq, t00 = _elastic_sequence(Q)
+    seq = _elastic_sequence(Q.NMAX_ELASTIC, Q)
+    t00 = Q.elastic_one_species()[0]
     print("\nelastic hard disks, dilute: eta_N / eta_1")
     for n, r in enumerate(seq, 1):
         print(f"  N = {n}: {mpmath.nstr(r, 12)}" + ("" if n == 1 else f"   (+{float(r - seq[n - 2]):.2e})"))
