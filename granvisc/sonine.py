@@ -93,25 +93,11 @@ def _self_block(b, alpha, n, S=_S):
     return np.moveaxis(t.reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
 
 
-def _numpy_pairs():
-    """granvisc._generated.pairs with NumPy's sqrt: the same generated expressions, vectorized over points.
-
-    The generated module is scalar code (``from math import pi, sqrt``, straight-line arithmetic);
-    executed with NumPy's ``sqrt`` it evaluates every point of an array at once, with the same
-    operations in the same order (so the same numbers, to rounding of the ufunc vs. libm sqrt).
-    The d = 2 twin (from pairs_d2) is ``_generated(2).PV``.
-    """
-    return _generated(3).PV
-
-
-_PV = _numpy_pairs()
-
-
-def _c_terms(fn, b_i, b_j, mu_ji, alpha, PV=None):
-    """(value, c_i, c_j) of a first-Sonine pair term, shape (3, P) (``fn``'s namesake in ``PV``, the
-    vectorized pairs module of the dimension; default d = 3)."""
+def _c_terms(fn, b_i, b_j, mu_ji, alpha, PV):
+    """(value, c_i, c_j) of a first-Sonine pair term, shape (3, P): ``fn``'s namesake in ``PV``, the pairs
+    module of the mixture's dimension vectorized over points (``_sonine_state._generated(dim).PV``)."""
     b_j, mu_ji = np.broadcast_to(b_j, b_i.shape), np.broadcast_to(mu_ji, b_i.shape)
-    f = getattr(_PV if PV is None else PV, fn.__name__)
+    f = getattr(PV, fn.__name__)
     return np.array(np.broadcast_arrays(*f(b_i, b_j, mu_ji, alpha)), dtype=float)
 
 
