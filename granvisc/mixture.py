@@ -321,8 +321,10 @@ class Mixture:
         kw = dict(phi=self.phi, masses=self.masses, diameters=self.diameters, fractions=self.fractions,
                   alpha_ij=self.alpha_ij, contact=self.contact_model, reference=self.reference,
                   dimension=self.dimension)
-        if "dimension" in changes and "contact" not in changes and self.contact_model in _contact.MODELS.values():
-            kw["contact"] = None  # a named model belongs to its dimension: take the new dimension's default
+        if "dimension" in changes and "contact" not in changes:
+            names = [n for n, m in _contact.MODELS.items() if m is self.contact_model]
+            if names and changes["dimension"] not in _contact.MODEL_DIMENSIONS[names[0]]:
+                kw["contact"] = None  # a named model written for the old dimension only: the new one's default
         if "alpha" in changes:
             kw.pop("alpha_ij")
         kw.update(changes)

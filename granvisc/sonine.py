@@ -65,7 +65,6 @@ from ._sonine_state import (KMAX, SonineState, _collision_weight, _density, _dim
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
 from ._sonine_state import QMAX, _kstate_eval, _kstate_root, homogeneous_result  # noqa: F401
 from .mixture import Mixture
-from . import viscosity as _viscosity
 from .viscosity import SONINE_RTOL, THERMOSTATS, Result, check_sonine, homogeneous_state, shear_viscosity
 
 __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
@@ -73,8 +72,6 @@ __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_soni
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
 NMAX = _S.NMAX
-#: Dimensions the Sonine-order solver is wired to (the generated modules of each: ``_sonine_state._generated``).
-SONINE_DIMENSIONS = (2, 3)
 # (KMAX, QMAX: granvisc._sonine_state, the homogeneous state with a_2..a_K; re-exported here)
 
 
@@ -263,7 +260,6 @@ class _System:
 
 def _inputs(mixture, thermostat, K, st):
     """The solver's arrays at every point, and ``dim`` (the mixture's dimension), last."""
-    _viscosity._require_kernel_dimension(mixture, SONINE_DIMENSIONS)
     dim = _dimension(mixture)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape

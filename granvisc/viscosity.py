@@ -185,7 +185,7 @@ def _check_state_mixture(state: Result, mix: Mixture) -> None:
     """Raise ValueError unless ``state`` was computed for a mixture with the same homogeneous state as ``mix``.
 
     The state (35) depends on the masses, fractions, alpha_ij and the collision
-    frequencies x_j sigma_ij^2 chi_ij (diameters, phi and the contact model through chi);
+    frequencies x_j sigma_ij^(d-1) chi_ij (the dimension; diameters, phi and the contact model through chi);
     not on the thermostat ((30) is the same for both) nor on the reference pair of the units.
     """
     other = state.mixture
@@ -194,6 +194,9 @@ def _check_state_mixture(state: Result, mix: Mixture) -> None:
                          "it belongs to this mixture")
     if other is mix:
         return
+    if other.dimension != mix.dimension:
+        raise ValueError(f"state was computed for dimension {other.dimension}; this mixture has dimension "
+                         f"{mix.dimension}")
     if other.s != mix.s or other.shape != mix.shape:
         raise ValueError(f"state was computed for a mixture of shape {other.shape} with {other.s} species; "
                          f"this mixture has shape {mix.shape} and {mix.s}")
@@ -201,16 +204,6 @@ def _check_state_mixture(state: Result, mix: Mixture) -> None:
         if not np.array_equal(getattr(other, name), getattr(mix, name)):
             raise ValueError(f"state was computed for a different mixture ({name} differ); compute it with "
                              "homogeneous_state(mixture) for this mixture")
-
-
-#: Dimensions whose generated collision integrals the first-Sonine kernel is wired to.
-KERNEL_DIMENSIONS = (2, 3)
-
-
-def _require_kernel_dimension(mix: Mixture, dimensions=KERNEL_DIMENSIONS) -> None:
-    if mix.dimension not in dimensions:
-        raise NotImplementedError(f"the theory for dimension={mix.dimension} is not available in this version "
-                                  f"(dimension must be one of {dimensions})")
 
 
 def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=None):
@@ -221,7 +214,6 @@ def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=N
     cumulants = strict_bool(cumulants, "cumulants", strings=False)
     if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
         raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
-    _require_kernel_dimension(mix)
     kappa_val = THERMOSTATS[thermostat]
     N, s = mix.size, mix.s
     m, x, d, chi, alpha, phi = _flatten(mix)

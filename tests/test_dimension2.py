@@ -133,6 +133,10 @@ def test_contact_values_of_disks():
         gv.Mixture(phi=0.3, alpha=0.9, dimension=4)
     with pytest.raises(ValueError, match=r"area fraction of disks\) must lie in \[0, 0.8\)"):
         gv.Mixture(phi=0.85, alpha=0.9, dimension=2)
+    # replace(dimension=...): a model written for both dimensions is kept, one for the old only is swapped
+    assert gv.Mixture(phi=0.3, alpha=0.9, dimension=2, contact="boltzmann").replace(dimension=3).contact_model \
+        is gv.contact.boltzmann
+    assert mix.replace(dimension=3).contact_model is gv.contact.carnahan_starling
     # a disk mixture's area fraction: n = phi/((pi/4) sum x sigma^2)
     assert mix.number_density == pytest.approx(0.3 / (math.pi / 4), rel=1e-15)
 
@@ -188,3 +192,13 @@ def test_tracer_limit_of_disks(sonine):
         # the tracer's temperature is finite and the solvent's is the mixture's
         g = gv.homogeneous_state(tr).gamma
         assert np.all(np.isfinite(g)) and float(g[1]) == pytest.approx(1.0, abs=1e-8)
+
+
+def test_a_state_of_disks_is_refused_for_spheres():
+    # with chi = 1 (contact="boltzmann") every array the state check compares is equal between the
+    # two mixtures; only the dimension tells that the temperatures belong to another collision rule
+    disks = gv.Mixture(phi=0.2, alpha=0.8, mass_ratio=4.0, contact="boltzmann", dimension=2)
+    spheres = disks.replace(dimension=3)
+    state = gv.homogeneous_state(disks)
+    with pytest.raises(ValueError, match="dimension 2; this mixture has dimension 3"):
+        gv.shear_viscosity(spheres, state=state)
