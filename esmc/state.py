@@ -33,6 +33,8 @@ import warnings
 
 import numpy as np
 
+from granvisc.mixture import DIMENSIONS, unit_ball_volume
+
 from . import collide as _collide
 from ._numba import pjit, prange
 from .advance import CF_A, CF_CREB, CF_DIM, CF_GREB, CF_H, CF_LREB, CF_MEAS, CF_NTOT, CF_NUC, CF_T0, CF_THERMO, NCF
@@ -47,11 +49,10 @@ __all__ = ["EsmcWarning", "System", "State", "build_system", "new_state", "parti
 #: Below this many particles of a species per replica a warning is issued.
 FEW_PARTICLES = 50
 
-#: The dimensions the simulation runs in: hard disks (2) and hard spheres (3).
-DIMENSIONS = (2, 3)
-#: Volume of a ball of unit diameter, :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]`: the solid fraction is
+#: Volume of a ball of unit diameter, :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]`, by dimension (the
+#: dimensions of granvisc.mixture.DIMENSIONS, hard disks and spheres): the solid fraction is
 #: :math:`\\phi = n v_d\\sum_i x_i\\sigma_i^d`.
-BALL_VOLUME = {3: np.pi / 6.0, 2: np.pi / 4.0}
+BALL_VOLUME = {d: unit_ball_volume(d) for d in DIMENSIONS}
 #: Full solid angle :math:`S_d = 2\\pi^{d/2}/\\Gamma(d/2)` (``PR_RATE`` of :mod:`esmc.collide` is
 #: :math:`S_d\\sigma_{ij}^{d-1}n_j\\chi_{ij}`: the candidates' directions are uniform on the whole sphere).
 SPHERE_AREA = {3: 4.0 * np.pi, 2: 2.0 * np.pi}
