@@ -12,23 +12,23 @@ The sizes are deliberately small (mostly 1 %), the size of a plausible slip.
 """
 
 #: selections of tests (pytest arguments)
-CUBATURE = ["tests/test_cubature.py"]
+CUBATURE = ["tests/derivations/test_cubature.py"]
 THEORY = [  # (node ids, not -k: pytest's -k applies to every file of the command)
-    "tests/test_contact_independent.py",
-    "tests/test_cubature.py",
-    "tests/test_homogeneous.py",
-    "tests/test_limits.py",
-    "tests/test_stability.py::test_binary_nonuniform_alpha_agrees_with_50_digits",
-    "tests/test_stability.py::test_binary_agrees_with_50_digits",
-    "tests/test_stability.py::test_many_species_nonuniform_alpha_agree_with_50_digits",
-    "tests/test_stability.py::test_many_species_agree_with_50_digits",
+    "tests/granvisc/test_contact_values.py",
+    "tests/derivations/test_cubature.py",
+    "tests/granvisc/test_homogeneous.py",
+    "tests/granvisc/test_limits.py",
+    "tests/granvisc/test_stability.py::test_binary_nonuniform_alpha_agrees_with_50_digits",
+    "tests/granvisc/test_stability.py::test_binary_agrees_with_50_digits",
+    "tests/granvisc/test_stability.py::test_many_species_nonuniform_alpha_agree_with_50_digits",
+    "tests/granvisc/test_stability.py::test_many_species_agree_with_50_digits",
 ]
 ESMC_STAGES = [
-    "tests/test_esmc_validation.py", "-k",
+    "tests/esmc/test_esmc_validation.py", "-k",
     "conserve or heating or frequency or pressure_is or loss_per_collision or plateau or extrapolate or signs "
     "or (driven_homogeneous_state_binary and not slow)",
 ]
-ESMC_SLOW = ["tests/test_esmc_validation.py", "-k", "rao_blackwellised or frequency_is_enskog_slow"]
+ESMC_SLOW = ["tests/esmc/test_esmc_validation.py", "-k", "rao_blackwellised or frequency_is_enskog_slow"]
 
 STAGES = ("derivation", "generated code", "kernel", "contact values", "homogeneous state",
           "collision rule", "acceptance", "collisional transfer", "streaming/thermostat", "measurement", "estimator")

@@ -7,12 +7,23 @@ Hypothesis profiles (``HYPOTHESIS_PROFILE=...``):
 - ``explore``: 60 examples from a fresh random seed each run (to look for new counterexamples;
   ``--hypothesis-seed=N`` replays one);
 - ``thorough``: 1000 random examples.
+
+Layout: one folder per layer (``derivations/``, ``granvisc/``, ``esmc/``, ``runkit/``, ``book/``),
+no ``__init__.py`` files (so a test file name must be unique across the folders); the helpers that
+several layers share (``_cubature``, ``_reference``, ``_mp_reference``, ``_pair_mc``, ``_sonine``)
+live here, beside this file, and are imported by name: this folder is put on ``sys.path`` below.
 """
 
 import os
+import sys
 
 import pytest
 from hypothesis import HealthCheck, settings
+
+#: the shared helpers' folder (this one), importable from every layer's folder
+HELPERS = os.path.dirname(os.path.abspath(__file__))
+if HELPERS not in sys.path:
+    sys.path.insert(0, HELPERS)
 
 _common = dict(
     deadline=None,  # numba compilation and SymPy make first calls slow; time is checked by benchmarks

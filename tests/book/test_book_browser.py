@@ -41,7 +41,7 @@ import pytest
 
 pytestmark = pytest.mark.browser
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 HTML = Path(os.environ.get("GRANVISC_BOOK_HTML", ROOT / "book" / "_build" / "html"))
 CHROMIUM = Path(os.environ.get("GRANVISC_CHROMIUM", "/usr/bin/chromium"))
 CHROMEDRIVER = Path(os.environ.get("GRANVISC_CHROMEDRIVER", "/usr/bin/chromedriver"))

@@ -9,7 +9,7 @@ import pytest
 
 from derivations import _manifest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_check_passes_on_committed_code():

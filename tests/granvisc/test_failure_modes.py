@@ -185,7 +185,7 @@ def test_4_the_answer_does_not_depend_on_the_batch_size():
 @pytest.mark.numba
 def test_4_roots_the_old_stop_rule_rejected_are_real():
     """Points where the old residual cut (1e-10 of the rates) said 'no root': the 50-digit Newton finds it."""
-    sys.path.insert(0, os.path.dirname(__file__))
+    sys.path.insert(0, os.path.dirname(os.path.dirname(__file__)))  # tests/, the shared helpers
     import _mp_reference as R
 
     # found by the agreement scan (seed 0, s = 3: points 23, 52, 218 had NO_ROOT in one engine only)

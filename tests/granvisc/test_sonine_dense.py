@@ -29,7 +29,7 @@ def _cub_grid(orders=(8, 8, 10, 16)):
     import sys
     from pathlib import Path
 
-    sys.path.insert(0, str(Path(__file__).parent))
+    sys.path.insert(0, str(Path(__file__).parents[1]))  # tests/, the shared helpers
     import _cubature
 
     return _cubature._grid(*orders)

@@ -184,7 +184,7 @@ def test_homogeneous_state_against_esmc():
     # phi = 0.2, alpha = 0.8, m1/m2 = 4 in the homogeneous state (Gaussian thermostat). ESMC solves
     # the Enskog equation; the K = 5 truncation changes c by < 3e-5 from K = 4, far below the error
     # bars, so the tolerance is the ESMC's: 3 standard errors (one standard error over replicas)
-    data = json.loads((Path(__file__).parents[1] / "benchmarks" / "esmc_2d_points.json").read_text())
+    data = json.loads((Path(__file__).parents[2] / "benchmarks" / "esmc_2d_points.json").read_text())
     pt = next(p for p in data["points"] if p["point"] == dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2,
                                                                alpha=0.8))
     h = pt["homogeneous"]
