@@ -1,7 +1,7 @@
 """What measuring fewer ESMC diagnostics saves: kernel time per step with ``measure=`` subsets.
 
 Prints figures; it is not a timed test.  The dynamics does not depend on
-what is measured (tests/test_esmc_robustness.py checks that bit for bit), so
+what is measured (tests/esmc/test_esmc_robustness.py checks that bit for bit), so
 the difference in time per step is the cost of the measurement alone:
 
 * ``eta``/``pressure``: the Rao-Blackwellised collisional transfer (70),

@@ -22,7 +22,7 @@ rates and the fourth moments are obtained; nothing is looked up.
 
 In d dimensions the same generating integral has the closed form of
 :func:`derivations.dimension.hemisphere_generating` (it equals :func:`generating_integral`
-at d = 3, term by term: ``tests/test_derivations_d.py``); :class:`HemisphereIntegrator`
+at d = 3, term by term: ``tests/derivations/test_derivations_in_d_dimensions.py``); :class:`HemisphereIntegrator`
 takes either.
 """
 

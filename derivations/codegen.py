@@ -16,7 +16,7 @@ What is emitted is listed in :data:`MODULES`: the first-Sonine modules
 (:mod:`derivations.emit_sonine`).  Every generated function carries the names of
 its outputs (:attr:`Function.names`), written into the module as ``OUTPUTS``
 (function name -> output names, in return order); the kernels unpack by those
-names (``tests/test_kernel_names.py`` ties them).
+names (``tests/granvisc/test_kernel_names.py`` ties them).
 
 Half-integer powers are rewritten as integer powers of square roots computed
 once at the top of the function (``sqrt`` is far cheaper than ``pow``).  A file

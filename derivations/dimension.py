@@ -5,7 +5,7 @@ integer the Gamma functions of half-integers evaluate to rationals times powers 
 :math:`\\sqrt\\pi`.  These are the only places where the dimension enters the
 first-Sonine engine (:mod:`derivations.gaussian`, :mod:`derivations.angular`,
 :mod:`derivations.collision`); d = 3 reproduces the 3-d forms exactly
-(``tests/test_derivations_d.py``).
+(``tests/derivations/test_derivations_in_d_dimensions.py``).
 
 Geometry.  Hard spheres (d = 3) or disks (d = 2) of diameter :math:`\\sigma`:
 volume (area) :math:`v_d\\sigma^d` with :func:`ball_volume` :math:`v_d = \\pi^{d/2}/(2^d\\Gamma(d/2+1))`

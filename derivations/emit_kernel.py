@@ -117,7 +117,7 @@ def stable(expr, self_collision=False):
     Such a factor is rewritten as a polynomial in delta = 1 - alpha and
     D = mu_ij b_j - mu_ji b_i (both computed without cancellation by the caller):
     its constant term vanishes identically, so nothing cancels.  Mathematically the
-    identity (checked in tests/test_stability.py against the plain form at 50 digits).
+    identity (checked in tests/granvisc/test_stability.py against the plain form at 50 digits).
     """
     sqpi = sp.Symbol("sqrt_pi", positive=True)
     num0, den0 = sp.fraction(sp.together(_roots(expr, self_collision).subs(sp.sqrt(sp.pi), sqpi)))

@@ -20,7 +20,7 @@ the :math:`g` integral splits into the solid-angle average of the monomial in
 = 2\\Gamma(\\frac{a+1}2)\\Gamma(\\frac{b+1}2)\\Gamma(\\frac{c+1}2)/\\Gamma(\\frac{a+b+c+3}2)`,
 and a radial moment :math:`\\int_0^\\infty g^{q}e^{-\\lambda g^2}dg = \\Gamma(\\frac{q+1}2)/(2\\lambda^{(q+1)/2})`.
 Both one-dimensional formulas are checked against SymPy's own integration in
-the tests (``tests/test_derivation_engine.py``).
+the tests (``tests/derivations/test_derivation_engine.py``).
 
 The polynomials live in a sparse SymPy ring (:data:`R`) whose coefficients are
 polynomials in the pair's parameters; that keeps the expansions fast.

@@ -21,7 +21,7 @@ Linearised in the cumulants (the product :math:`\\zeta_i c_i` keeps
         + \\zeta_i^{(0)}\\big(1+\\tfrac{c_i}{2}\\big) + \\sum_k\\zeta_i^{(k)}c_k ,
 
 which is linear in the :math:`c_k` at fixed temperature ratios.  For one species
-it gives (56) and (55) exactly (checked in ``tests/test_derived_vs_printed.py``).
+it gives (56) and (55) exactly (checked in ``tests/derivations/test_derived_vs_printed.py``).
 
 Every quantity is a sum over partner species *j* of a pair term; the functions
 here return the pair cores, per unit :math:`n_j\\sigma_{ij}^2\\chi_{ij}`, in the

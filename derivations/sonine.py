@@ -20,7 +20,7 @@ matrix elements (47)-(48) of the seed paper:
 :math:`M_ih_j = -J_{ij}[f_i^{(0)},h_j]` (B4)-(B5), here with Maxwellian references
 (:math:`c_i = 0`).  For p = q = 0 they are
 :func:`derivations.viscosity.tau_first_slot_pair` and ``tau_second_slot_pair`` at c = 0
-(checked exactly, ``tests/test_sonine.py::test_first_order_is_todays_tau``).
+(checked exactly, ``tests/granvisc/test_sonine_dilute.py::test_first_order_is_the_first_sonine_tau``).
 
 **Pair cores.**  As in :mod:`derivations.viscosity` a pair (1 = i, 2 = j) has
 

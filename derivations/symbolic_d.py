@@ -4,7 +4,7 @@
 dimension at a time (that is what generates the d = 2 and d = 3 modules).  Here the
 same pair cores are derived once for a *symbolic* d, and their specializations are
 checked to equal the component engine exactly at d = 2, 3 (and 4)
-(``tests/test_derivations_d.py``).
+(``tests/derivations/test_derivations_in_d_dimensions.py``).
 
 Variables.  With :math:`g = V_1-V_2`, :math:`y = b_1V_1+b_2V_2` (C12), every integrand is
 a polynomial in the invariants :math:`y^2`, :math:`y\\cdot\\hat g`, :math:`|g|`,

@@ -47,7 +47,7 @@ with each collision counted once.  The printed (70) has :math:`n/(2N\\Delta t)`;
 factor 1/2 is right only if the dagger sum counts each collision twice (once
 from each partner).  With the ordered loop above, counting once,
 :math:`n/(N\\Delta t)` is what reproduces (22) and the equilibrium pressure (36)
-(test: ``test_equilibrium_pressure_is_eq_36_*`` in ``tests/test_esmc_validation.py``).
+(test: ``test_equilibrium_pressure_is_eq_36_*`` in ``tests/esmc/test_esmc_validation.py``).
 
 Two estimators of :math:`P^c` are accumulated: the literal sum (70) over accepted
 collisions, and its Rao-Blackwellisation, the sum over all candidates of the

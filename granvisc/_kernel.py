@@ -11,7 +11,7 @@ Outputs are stored by name: the scalar outputs of a point go into a row at the
 columns of :mod:`granvisc.fields`, the status bits are those of
 :mod:`granvisc.status`, and every generated pair function is unpacked into locals
 named after its outputs (the ``OUTPUTS`` of the generated module, checked by
-``tests/test_kernel_names.py``).
+``tests/granvisc/test_kernel_names.py``).
 
 Units inside the kernel: the global temperature is T = 1, masses and diameters
 as given, and every collision frequency is divided by the total number density

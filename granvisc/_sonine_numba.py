@@ -6,7 +6,7 @@ pair cores (the same generated tau_pair/tau_self, Numba-compiled), the sN x sN m
 pivoting, order after order (auto: stopping at the first converged order).  The parts that do not
 depend on the order (the c_i corrections of the leading block, the right-hand side with Lambda~^p, the
 transfer terms of (50) and (36)) are computed once per point, in the same kernel, from the same
-generated functions.  Both engines give the same numbers to rounding (tests/test_sonine_api.py).
+generated functions.  Both engines give the same numbers to rounding (tests/granvisc/test_sonine_api.py).
 """
 
 from __future__ import annotations

@@ -1,4 +1,5 @@
-"""Helpers shared by tests/test_sonine.py, test_sonine_dense.py and test_sonine_d.py (independent of the code under test)."""
+"""Helpers shared by tests/granvisc/test_sonine_dilute.py, tests/granvisc/test_sonine_dense.py and
+tests/derivations/test_sonine_terms_in_d_dimensions.py (independent of the code under test)."""
 
 import math
 

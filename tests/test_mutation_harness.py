@@ -61,6 +61,6 @@ def test_harness_copy_imports_its_own_packages(tmp_path):
 
 
 @pytest.mark.parametrize("args", [["--list"], ["--check"]])
-def test_harness_cli_list_and_check(args, capsys):
+def test_harness_cli_list_and_check_count_every_mutant(args, capsys):
     assert H.main(args) == 0
     assert f"{len(M.MUTANTS)} mutants" in capsys.readouterr().out

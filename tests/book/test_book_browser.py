@@ -2,7 +2,7 @@
 
 Build first (``bash book/build.sh``), then::
 
-    GRANVISC_BOOK_REQUIRED=1 python -m pytest -m browser tests/test_book_browser.py
+    GRANVISC_BOOK_REQUIRED=1 python -m pytest -m browser tests/book/test_book_browser.py
 
 Each page of ``book/_build/html`` is served on 127.0.0.1 and opened in headless Chromium
 driven by Selenium and Debian's chromedriver (no browser is downloaded).  For every page:
@@ -337,7 +337,7 @@ def test_derivation_checks_all_pass():
 
 @pytest.mark.timeout(180)
 @pytest.mark.parametrize("page", PAGES or [_NO_BUILD])
-def test_page_in_browser(page, site, browser):
+def test_every_page_loads_offline_with_its_figures_and_typeset_math(page, site, browser):
     if page == _NO_BUILD:
         _require_build()
     url = site + page

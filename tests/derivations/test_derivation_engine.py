@@ -20,7 +20,7 @@ pytestmark = pytest.mark.sympy
 
 
 @pytest.mark.parametrize("n", range(6))
-def test_scalar_hemisphere_moment(n):
+def test_scalar_hemisphere_moment_is_2_pi_over_n_plus_1(n):
     assert sp.simplify(angular.scalar_moment(n) - 2 * sp.pi / (n + 1)) == 0
 
 
@@ -51,7 +51,7 @@ def test_generating_integral_against_quadrature(n, R):
 
 
 @pytest.mark.parametrize("k", range(5))
-def test_gaussian_moment(k):
+def test_gaussian_y_moment_is_its_gamma_form(k):
     """int y^(2k) exp(-y^2/B) dy = Gamma(k+1/2) B^(k+1/2), the y-integral of (C12)."""
     y, B = sp.symbols("y B", positive=True)
     direct = sp.integrate(y ** (2 * k) * sp.exp(-(y**2) / B), (y, -sp.oo, sp.oo))
@@ -59,13 +59,13 @@ def test_gaussian_moment(k):
 
 
 @pytest.mark.parametrize("q", range(-1, 6))
-def test_radial_moment(q):
+def test_radial_moment_is_its_gamma_form(q):
     g, lam = sp.symbols("g lambda", positive=True)
     direct = sp.integrate(g ** (q + 1) * sp.exp(-lam * g**2), (g, 0, sp.oo))
     assert sp.simplify(direct - sp.gamma(sp.Rational(q + 2, 2)) / (2 * lam ** sp.Rational(q + 2, 2))) == 0
 
 
-def test_solid_angle_average():
+def test_solid_angle_average_is_its_gamma_product():
     """2 prod Gamma((l+1)/2) / Gamma((L+3)/2) against the integral in spherical coordinates."""
     t, p = sp.symbols("t p")
     for lg in [(2, 0, 0), (2, 2, 0), (4, 2, 0), (2, 2, 2)]:

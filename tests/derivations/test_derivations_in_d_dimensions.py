@@ -152,7 +152,7 @@ def test_gaussian_moments_against_quadrature(d):
 
 @pytest.mark.sympy
 @pytest.mark.parametrize("d", [2, 3, 4])
-def test_sonine_fourth_moment(d):
+def test_sonine_fourth_moment_in_d_dimensions(d):
     """<V^4> of the d-dimensional first-Sonine distribution: d(d+2)/(4 b^2) (1 + c/2) (so c = 2 a_2)."""
     import sympy as sp
 
@@ -188,8 +188,8 @@ def test_d2_modules_have_the_3d_interface(pair):
 
 # ------------------------------------------------------------------------------ Monte Carlo of the definitions
 # The d = 2 pair functions against a planar Monte Carlo of their defining integrals: the d-parametrized
-# tests of tests/test_quadrature.py (test_cooling_and_fourth_moment, test_tau_and_lambda,
-# test_collisional_transfer, ids d2-*).  The parameter sets are theirs (its first two).
+# tests of tests/derivations/test_monte_carlo.py (test_cooling_and_fourth_moment_terms_equal_the_monte_carlo,
+# test_tau_and_lambda_equal_the_monte_carlo, test_collisional_transfer_terms_equal_the_monte_carlo, ids d2-*).  The parameter sets are theirs (its first two).
 PARAMS = [
     (0.7, 1.9, 0.35, 0.8),
     (1.3, 0.6, 0.65, 0.55),
@@ -365,7 +365,7 @@ def test_dilute_elastic_disks_first_sonine_is_one():
 
 
 @pytest.mark.parametrize("phi,chi", [(0.05, 1.1), (0.3, 2.2), (0.6, 5.0)])
-def test_dense_elastic_disks_gass(phi, chi):
+def test_dense_elastic_disks_are_gass(phi, chi):
     """Enskog viscosity of elastic disks, first Sonine (Gass, J. Chem. Phys. 54, 1898 (1971)):
     eta/eta_0 = 1/chi + 2 phi + (1 + 8/pi) chi phi^2, and the pressure p/(nT) = 1 + 2 phi chi."""
     eta, eta_k, _, p = M.reduced_viscosity(1.0, phi, chi, 0.0, 0.0)
@@ -375,7 +375,7 @@ def test_dense_elastic_disks_gass(phi, chi):
 
 
 @pytest.mark.parametrize("alpha", [0.9, 0.5])
-def test_inelastic_disk_pressure(alpha):
+def test_inelastic_disk_pressure_is_jenkins_richman(alpha):
     """p/(nT) = 1 + (1 + alpha) phi chi for inelastic disks (Jenkins & Richman, Phys. Fluids 28, 3485 (1985))."""
     c = M.cumulant(alpha)
     assert M.reduced_viscosity(alpha, 0.25, 1.7, 0.0, c)[3] == pytest.approx(1 + (1 + alpha) * 0.25 * 1.7, rel=1e-14)
@@ -420,7 +420,7 @@ def test_symbolic_d_one_species_identities():
     assert sp.simplify(sp.gammasimp(zeta.subs(chi, 1) - z_lit / e0)) == 0
     assert sp.simplify(sp.gammasimp(eta.subs({phi: 0, chi: 1, kappa: 0}) - e0 / (nu_eta - z_lit / 2))) == 0
     assert sp.simplify(sp.gammasimp(p - 1 - 2 ** (d - 2) * (1 + al) * phi * chi)) == 0
-    # dense elastic disks: Gass's Enskog viscosity (see test_dense_elastic_disks_gass)
+    # dense elastic disks: Gass's Enskog viscosity (see test_dense_elastic_disks_are_gass)
     gass = e0.subs(d, 2) * (1 / chi + 2 * phi + (1 + 8 / sp.pi) * chi * phi**2)
     assert sp.simplify(sp.gammasimp(S.at(eta.subs({al: 1, c: 0, kappa: 0}) / S.PREFACTOR, 2) - gass)) == 0
 

@@ -32,20 +32,20 @@ def per_frequency(core, i, j, power=2):
 
 
 @pytest.mark.parametrize("i,j", PAIRS)
-def test_cooling_rate_maxwellian(i, j):
+def test_maxwellian_cooling_rate_equals_the_notes_form(i, j):
     """zeta_i pair term at c = 0 equals the Maxwellian form of the notes (GD 1999; not printed in the seed)."""
     z = for_pair(linear(H.cooling_rate_pair()), i, j).subs({c1: 0, c2: 0})
     assert same(N[j] * sigma(i, j) ** 2 * CHI[(i, j)] * z, Pr.zeta_maxwell(i, j))
 
 
-def test_sonine_fourth_moment():
+def test_eq43_fourth_moment_fixes_the_cumulant_normalisation():
     """<V^4> of (43) is 15 (T/m)^2 (1 + c/2) (normalisation of the cumulant)."""
     b = sp.Symbol("b_1", positive=True)
     assert same(H.fourth_moment_of_sonine(), sp.Rational(15, 4) / b**2 * (1 + c1 / 2))
 
 
 @pytest.mark.parametrize("i,j", PAIRS)
-def test_C6_lambda(i, j):
+def test_C6_lambda_equals_the_printed_form(i, j):
     lam = for_pair(linear(V.lambda_pair()), i, j)
     assert same(N[j] * sigma(i, j) ** 3 * CHI[(i, j)] * lam / T[i], Pr.C6_lambda(i, j))
 
@@ -56,22 +56,22 @@ def test_C6_has_no_cumulants():
 
 
 @pytest.mark.parametrize("i", [1, 2])
-def test_C7_self_collisions(i):
+def test_C7_self_collision_tau_equals_the_printed_form(i):
     self_part = per_frequency(linear(V.tau_first_slot_pair()) + linear(V.tau_second_slot_pair()), i, i)
     assert same(self_part, Pr.C7_tau_self(i))
 
 
 @pytest.mark.parametrize("i,j", [(1, 2), (2, 1)])
-def test_C7_cross_collisions(i, j):
+def test_C7_cross_collision_tau_equals_the_printed_form(i, j):
     assert same(per_frequency(linear(V.tau_first_slot_pair()), i, j), Pr.C7_tau_cross(i, j))
 
 
 @pytest.mark.parametrize("i,j", [(1, 2), (2, 1)])
-def test_C8(i, j):
+def test_C8_tau_equals_the_printed_form(i, j):
     assert same(per_frequency(linear(V.tau_second_slot_pair()), i, j), Pr.C8_tau(i, j))
 
 
-def test_C14_C16():
+def test_C14_C16_contact_averages_equal_the_printed_forms():
     A = linear(V.contact_average_pair())
     assert same(N[1] * N[2] * for_pair(A, 1, 2), Pr.C14_A(1, 2))
     assert same(N[1] * N[2] * for_pair(A, 2, 1), Pr.C14_A(2, 1))
@@ -79,7 +79,7 @@ def test_C14_C16():
         assert same(N[i] ** 2 * for_pair(A, i, i), Pr.C15_A(i))
 
 
-def test_eq36_pressure():
+def test_eq36_pressure_equals_the_printed_form():
     pc = linear(V.pressure_pair())
     p = N[1] * T[1] + N[2] * T[2] + sum(
         M[i] * M[j] / (M[i] + M[j]) * (1 + ALPHA[(i, j)]) * CHI[(i, j)] * sigma(i, j) ** 3 * N[i] * N[j] * for_pair(pc, i, j)
@@ -89,7 +89,7 @@ def test_eq36_pressure():
     assert same(p, Pr.eq36_pressure())
 
 
-def test_eq50_collisional_viscosity():
+def test_eq50_collisional_viscosity_equals_the_printed_form():
     ec = V.collisional_viscosity_pair()
     e1, e2 = sp.symbols("eta1 eta2")
     E = {1: e1, 2: e2}
@@ -110,7 +110,7 @@ def _elastic(expr):
 
 
 @pytest.mark.parametrize("i,j", [(1, 1), (1, 2), (2, 1), (2, 2)])
-def test_eq53_elastic_tau(i, j):
+def test_eq53_elastic_tau_equals_the_printed_form(i, j):
     ta, tb = linear(V.tau_first_slot_pair()), linear(V.tau_second_slot_pair())
     if i == j:
         k = 3 - i
@@ -122,13 +122,13 @@ def test_eq53_elastic_tau(i, j):
 
 
 @pytest.mark.parametrize("i,j", PAIRS)
-def test_eq54_elastic_lambda(i, j):
+def test_eq54_elastic_lambda_equals_the_printed_form(i, j):
     d, Tg = _elastic(N[j] * sigma(i, j) ** 3 * CHI[(i, j)] * for_pair(linear(V.lambda_pair()), i, j) / T[i])
     assert same(d, Pr.eq54_lambda_elastic(i, j, Tg))
 
 
 # ------------------------------------------------------------------- one species
-def test_eq56_cumulant():
+def test_eq56_cumulant_equals_the_printed_form():
     assert same(Mo.cumulant(), Pr.eq56_c(alpha))
 
 
@@ -145,7 +145,7 @@ def test_eq55_cooling_rate_has_chi():
     assert not same(z, Pr.eq55_zeta(n, s, 1, 1, Mo.chi, alpha, Mo.c, with_chi=False) / nu)
 
 
-def test_eq57_to_59_viscosity():
+def test_eq57_to_59_viscosity_equals_the_printed_forms():
     n, s = sp.symbols("n s", positive=True)
     nu = sp.sqrt(sp.pi) * n * s**2 * 2
     eta, eta_k, _, p = Mo.reduced_viscosity()
@@ -157,7 +157,7 @@ def test_eq57_to_59_viscosity():
     assert same(p, 1 + 2 * Mo.phi * Mo.chi * (1 + alpha))  # (36) for one species: n T (1 + 2 phi chi (1+alpha))
 
 
-def test_monodisperse_independent_of_units():
+def test_monodisperse_forms_are_independent_of_units():
     """The one-species closed forms do not depend on the choice b = 1/2 (T = m = 1) used to write them."""
     b = sp.Symbol("b", positive=True)
     eq = Mo._same_species(H.cumulant_equation_pair())

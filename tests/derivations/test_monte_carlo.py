@@ -36,7 +36,7 @@ _ids = [f"d{d}-{k}" for d, k in CASES]
 
 
 @pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
-def test_cooling_and_fourth_moment(d, k):
+def test_cooling_and_fourth_moment_terms_equal_the_monte_carlo(d, k):
     b_i, b_j, mu_ji, alpha = PARAMS[k]
     P = PAIRS[d]
 
@@ -59,7 +59,7 @@ def test_cooling_and_fourth_moment(d, k):
 
 
 @pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
-def test_tau_and_lambda(d, k):
+def test_tau_and_lambda_equal_the_monte_carlo(d, k):
     b_i, b_j, mu_ji, alpha = PARAMS[k]
     P = PAIRS[d]
 
@@ -81,7 +81,7 @@ def test_tau_and_lambda(d, k):
 
 
 @pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
-def test_collisional_transfer(d, k):
+def test_collisional_transfer_terms_equal_the_monte_carlo(d, k):
     b_i, b_j, mu_ji, alpha = PARAMS[k]
     P = PAIRS[d]
 

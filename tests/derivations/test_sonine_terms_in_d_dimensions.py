@@ -180,7 +180,7 @@ def _check_tau(point, n):
                 # exact rules: what is left is the rounding of sums of cancelling terms (measured
                 # <= 3e-14 of the row scale): 1e-12 of it, or 10x the change to the finer rule
                 assert abs(cub[c] - want[k]) <= max(10 * err[c], 1e-12 * scale), (slot, p, q, cub[c], want[k])
-                # the float rendering: as tests/test_sonine.py::test_float_against_50_digits (row-scaled)
+                # the float rendering: as test_sonine_dilute.py::test_float_elements_agree_with_50_digits (row-scaled)
                 assert abs(got[k] - want[k]) <= 1e-10 * scale, (slot, p, q, got[k], want[k])
 
 
@@ -195,7 +195,7 @@ def test_tau_pair_every_element_against_cubature():  # every p, q < 6: ~25 s
     _check_tau((1.3, 0.6, 0.65, 0.55), N)
 
 
-def test_tau_self_and_elastic_table():
+def test_tau_self_is_the_identical_species_pair_and_the_elastic_table_its_alpha_1_value():
     """tau_self = T1 + T2 of identical species; elastic_one_species = tau_self at alpha = 1, b = 1 (p, q < N)."""
     ne = F.NMAX_ELASTIC
     tab = F.elastic_one_species()
@@ -363,7 +363,7 @@ def test_homogeneous_moments_against_cubature(point):
 # ------------------------------------------------------------------ float vs 50 digits
 @pytest.mark.parametrize("bi, bj, mji, a", [(0.7, 1.9, 0.3, 0.8), (1.0, 1e-3, 0.9, 0.5), (1.0, 1e3, 1e-3, 0.2),
                                             (0.2, 0.25, 0.5, 0.999999), (1 / 2.6, 3.7 / 2.6, 3.7 / 4.7, 0.9)])
-def test_float_against_50_digits(bi, bj, mji, a):
+def test_float_elements_agree_with_50_digits(bi, bj, mji, a):
     mpmath.mp.dps = 50
     m = [mpmath.mpf(v) for v in (bi, bj, mji, a)]
     f = F.tau_pair(bi, bj, mji, 1 - mji, a)
@@ -495,7 +495,7 @@ def test_y_moment_symbolic_d_specializes():
 
 
 @pytest.mark.sympy
-def test_hemisphere_and_radial_factors():
+def test_hemisphere_and_radial_factors_against_quadrature():
     """The angular numbers against quadrature: the arc integral (d = 2) and 2 pi/(m+1) (d = 3)."""
     import sympy as sp
 
@@ -513,7 +513,7 @@ def test_hemisphere_and_radial_factors():
 
 @pytest.mark.slow
 @pytest.mark.sympy
-def test_d3_modules_are_todays_bodies():  # ~100 s: the d = 3 Sonine modules from the d-general derivation
+def test_d_general_code_at_d3_renders_the_committed_d3_modules():  # ~100 s: the d = 3 modules, d-general derivation
     """The d-general code at d = 3 renders today's generated sonine / sonine_enskog bodies byte for byte."""
     from derivations import _manifest, codegen
     from derivations import emit_sonine as ES

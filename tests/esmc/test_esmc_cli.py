@@ -43,7 +43,7 @@ def test_run_without_parameters_runs_a_short_default_case(tmp_path):
     assert not any((tmp_path / ".esmc_checkpoints").glob("*.ckpt.npz"))
 
 
-def test_json_output_and_npz(tmp_path):
+def test_json_output_and_npz_carry_the_same_summary(tmp_path):
     out = tmp_path / "run.npz"
     p = _cli(["run", "--mass-ratio", "4", "--size-ratio", "1", "--x1", "0.5", "--phi", "0.2", "--alpha", "0.8",
               "--particles", "1000", "--replicas", "2", "--seed", "1", "--duration", "10", "--json", "--no-progress",

@@ -21,7 +21,7 @@ Every expected value is derived here, independently of esmc and of granvisc's ke
 
 Reduced units as for spheres, with :math:`\\sigma^2 \\to \\sigma^{d-1}` in (61); :math:`T = \\sum mV^2/(dN)`.
 
-Every tolerance is ``K * stderr + delta`` as in tests/test_esmc_validation.py: K = 4 standard
+Every tolerance is ``K * stderr + delta`` as in tests/esmc/test_esmc_validation.py: K = 4 standard
 errors over independent replicas, plus ``delta``, the known size of what the comparison leaves out,
 with its reason next to it.
 """
@@ -349,7 +349,7 @@ def _theory_or_skip(r):
 def test_driven_homogeneous_state_of_binary_disks_is_the_theorys():
     """gamma_i, c_i and zeta* of a binary disk mixture against granvisc's first Sonine theory for d = 2 (the
     theory under comparison), p* against :func:`pressure_36_2d` with the simulated gamma_i.  deltas as for
-    spheres (tests/test_esmc_validation.py): c_i 25 % of |c_i| + 0.003 (the higher Sonine terms; here they
+    spheres (tests/esmc/test_esmc_validation.py): c_i 25 % of |c_i| + 0.003 (the higher Sonine terms; here they
     are 10-25 %: the K = 5 solution of the d = 2 moment equations gives c = 0.0074, -0.0569 where the first
     Sonine gives 0.0091, -0.0448), gamma_i and zeta* 0.2 % (what that c error moves), p* 2/N of p^c.
     Measured (10000 x 64 x 40, benchmarks/esmc_2d_points.json): gamma_1 = 1.13933 +- 0.00038 (theory

@@ -71,7 +71,7 @@ def _checkpoint(tmp_path, name="c.ckpt.npz"):
 
 
 # ------------------------------------------------------------------ item 3
-def test_item3_existing_out_is_not_overwritten_without_overwrite(tmp_path, capsys):
+def test_existing_out_is_not_overwritten_without_overwrite(tmp_path, capsys):
     out = tmp_path / "r.npz"
     out.write_bytes(b"precious")
     assert cli.main(["run", *TINY, "--out", str(out)]) == 2
@@ -83,7 +83,7 @@ def test_item3_existing_out_is_not_overwritten_without_overwrite(tmp_path, capsy
         assert json.loads(str(z["summary"]))["eta"] == json.loads(capsys.readouterr().out)["eta"]
 
 
-def test_item3_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, capsys):
+def test_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, capsys):
     """The reported loss: a rerun without --resume restarted over the checkpoint (72,762 steps lost)."""
     ckpt = _checkpoint(tmp_path, "r.ckpt.npz")
     before = _read(ckpt)
@@ -100,7 +100,7 @@ def test_item3_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, c
     assert not os.path.exists(ckpt)
 
 
-def test_item3_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, monkeypatch, capsys):
+def test_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     real = D._run_kernel
     calls = {"n": 0}
@@ -125,7 +125,7 @@ def test_item3_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_pat
     assert not (tmp_path / ".esmc_checkpoints").exists()  # emptied and removed
 
 
-def test_item3_two_writers_on_one_output_are_refused(tmp_path, capsys):
+def test_two_writers_on_one_output_are_refused(tmp_path, capsys):
     out = str(tmp_path / "r.npz")
     with OutputLock(out, "--out"):
         assert cli.main(["run", *TINY, "--out", out]) == 2
@@ -135,7 +135,7 @@ def test_item3_two_writers_on_one_output_are_refused(tmp_path, capsys):
     assert not os.path.exists(out + ".lock")
 
 
-def test_item3_lock_survives_its_holder_being_killed(tmp_path):
+def test_lock_survives_its_holder_being_killed(tmp_path):
     target = str(tmp_path / "r.npz")
     code = ("import sys, time; from esmc._io import OutputLock; OutputLock(sys.argv[1], 'x').acquire(); "
             "print('locked', flush=True); time.sleep(60)")
@@ -152,7 +152,7 @@ def test_item3_lock_survives_its_holder_being_killed(tmp_path):
 
 
 # ----------------------------------------------------------------- item 10
-def test_item10_zero_byte_checkpoint_is_a_one_line_error(tmp_path, capsys):
+def test_zero_byte_checkpoint_is_a_one_line_error(tmp_path, capsys):
     ckpt = tmp_path / "z.ckpt.npz"
     ckpt.write_bytes(b"")
     assert cli.main(["run", *TINY, "--checkpoint", str(ckpt), "--resume"]) == 2
@@ -169,7 +169,7 @@ def _rewrite(path, **changes):
         np.savez(fh, meta=np.array(json.dumps(meta)), **arrays)
 
 
-def test_item10_short_particle_array_is_refused_not_a_segfault(tmp_path):
+def test_short_particle_array_is_refused_not_a_segfault(tmp_path):
     ckpt = _checkpoint(tmp_path)
     state, _ = C.load(ckpt)
     _rewrite(ckpt, U=np.ascontiguousarray(state.U[:, :50]))
@@ -179,7 +179,7 @@ def test_item10_short_particle_array_is_refused_not_a_segfault(tmp_path):
     assert ckpt in line and "'U' has shape" in line
 
 
-def test_item10_step_counter_past_the_end_and_nan_velocities_are_refused(tmp_path):
+def test_step_counter_past_the_end_and_nan_velocities_are_refused(tmp_path):
     ckpt = _checkpoint(tmp_path)
     state, meta = C.load(ckpt)
     ist = state.ist.copy()
@@ -194,7 +194,7 @@ def test_item10_step_counter_past_the_end_and_nan_velocities_are_refused(tmp_pat
         esmc.simulate(MIX, checkpoint=ckpt, resume=True, **KW)
 
 
-def test_item10_checkpoint_errors_name_the_file_and_are_one_line(tmp_path):
+def test_checkpoint_errors_name_the_file_and_are_one_line(tmp_path):
     ckpt = _checkpoint(tmp_path)
     data = _read(ckpt)
     with open(ckpt, "wb") as fh:
@@ -206,7 +206,7 @@ def test_item10_checkpoint_errors_name_the_file_and_are_one_line(tmp_path):
 
 # ----------------------------------------------------------------- item 11
 @pytest.mark.parametrize("where", ["proc", "dir", "under_file", "missing_dir"])
-def test_item11_unwritable_run_outputs_are_refused_before_simulating(where, tmp_path, no_simulation, capsys):
+def test_unwritable_run_outputs_are_refused_before_simulating(where, tmp_path, no_simulation, capsys):
     (tmp_path / "file.csv").write_text("x")
     out = {"proc": "/proc/x.npz", "dir": str(tmp_path), "under_file": str(tmp_path / "file.csv" / "x.npz"),
            "missing_dir": str(tmp_path / "nowhere" / "x.npz")}[where]
@@ -216,7 +216,7 @@ def test_item11_unwritable_run_outputs_are_refused_before_simulating(where, tmp_
 
 @pytest.mark.parametrize("flag,value", [("--out", "/proc/s.csv"), ("--out", "DIR"), ("--out", "FILE/s.csv"),
                                         ("--results", "/proc/parts"), ("--results", "FILE/parts")])
-def test_item11_unwritable_sweep_outputs_are_refused_before_running(flag, value, tmp_path, no_simulation, capsys):
+def test_unwritable_sweep_outputs_are_refused_before_running(flag, value, tmp_path, no_simulation, capsys):
     (tmp_path / "file.csv").write_text("x")
     value = value.replace("DIR", str(tmp_path)).replace("FILE", str(tmp_path / "file.csv"))
     args = ["sweep", *TINY, "--workers", "1", "--out", str(tmp_path / "s.csv")]
@@ -225,7 +225,7 @@ def test_item11_unwritable_sweep_outputs_are_refused_before_running(flag, value,
     assert flag in line
 
 
-def test_item11_json_to_a_full_stdout_is_a_one_line_error(tmp_path):
+def test_json_to_a_full_stdout_is_a_one_line_error(tmp_path):
     with open("/dev/full", "w") as full:
         p = subprocess.run([sys.executable, "-m", "esmc", "run", *TINY, "--json", "--out", str(tmp_path / "r.npz")],
                            stdout=full, stderr=subprocess.PIPE, text=True, timeout=120,
@@ -236,7 +236,7 @@ def test_item11_json_to_a_full_stdout_is_a_one_line_error(tmp_path):
 
 
 # ----------------------------------------------------------------- item 12
-def test_item12_sweep_without_phi_is_a_one_line_error(tmp_path, no_simulation, capsys):
+def test_sweep_without_phi_is_a_one_line_error(tmp_path, no_simulation, capsys):
     assert cli.main(["sweep", "--alpha", "0.9", "--particles", "200", "--out", str(tmp_path / "s.csv")]) == 2
     assert "no phi" in _one_error_line(capsys.readouterr().err)  # was a TypeError traceback
     assert cli.main(["sweep", "--phi", "0.2", "--particles", "200", "--out", str(tmp_path / "s.csv")]) == 2
@@ -253,7 +253,7 @@ def _wait_for(pred, timeout=60.0):
 
 
 @pytest.mark.parametrize("sig,rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_item12_signals_before_the_run_are_one_line(sig, rc, tmp_path):
+def test_signals_before_the_run_are_one_line(sig, rc, tmp_path):
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
     proc = subprocess.Popen([sys.executable, "-m", "esmc", "run", *TINY, "--out", str(tmp_path / "r.npz")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
@@ -268,7 +268,7 @@ def test_item12_signals_before_the_run_are_one_line(sig, rc, tmp_path):
 
 
 @pytest.mark.parametrize("sig,rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_item12_sweep_interrupt_is_one_line_and_leaves_no_workers(sig, rc, tmp_path):
+def test_sweep_interrupt_is_one_line_and_leaves_no_workers(sig, rc, tmp_path):
     psutil = pytest.importorskip("psutil")
     out = tmp_path / "s.csv"
     env = {**os.environ, "PYTHONWARNINGS": "ignore"}
@@ -299,7 +299,7 @@ def test_item12_sweep_interrupt_is_one_line_and_leaves_no_workers(sig, rc, tmp_p
 
 
 # ----------------------------------------------------------------- item 14
-def test_item14_a_tiny_time_step_is_refused_with_the_valid_range(capsys, no_simulation):
+def test_a_tiny_time_step_is_refused_with_the_valid_range(capsys, no_simulation):
     assert cli.main(["run", *TINY, "--time-step", "1e-9"]) == 2
     line = _one_error_line(capsys.readouterr().err)
     assert "--time-step" in line and "--max-steps" in line and "valid h for this duration" in line
@@ -317,12 +317,12 @@ def test_item14_a_tiny_time_step_is_refused_with_the_valid_range(capsys, no_simu
 
 
 @pytest.mark.parametrize("threads", [0, -1, 10**6, 1.0, True, "2"])
-def test_item14_threads_outside_one_to_the_cores_are_refused(threads):
+def test_threads_outside_one_to_the_cores_are_refused(threads):
     with pytest.raises(ValueError, match="threads .* must be an integer from 1 to"):
         esmc.simulate(MIX, threads=threads, **KW)
 
 
-def test_item14_threads_zero_on_the_command_line(capsys, no_simulation):
+def test_threads_zero_on_the_command_line_is_a_one_line_error(capsys, no_simulation):
     assert cli.main(["run", *TINY, "--threads", "0"]) == 2
     assert "--threads" in _one_error_line(capsys.readouterr().err)
 
@@ -363,7 +363,7 @@ def test_strict_bools_refuse_anything_else_naming_the_key(word):
         settings_from_spec({"theory": word})
 
 
-def test_spec_false_is_false(tmp_path):
+def test_spec_false_strings_mean_false(tmp_path):
     from esmc.sweep import settings_from_spec
 
     sim, opts = settings_from_spec({"thermostat": "false", "theory": "no"})

@@ -139,7 +139,7 @@ run_args = st.lists(
 
 @settings(max_examples=60)
 @given(run_args)
-def test_fuzz_run_arguments(pairs):  # 60 cases
+def test_fuzzed_run_arguments_run_or_are_one_line_errors(pairs):  # 60 cases
     d = _where()
     argv = ["run", "--no-progress"]
     for flag, value in pairs:
@@ -177,7 +177,7 @@ sweep_args = st.lists(
 
 @settings(max_examples=60)
 @given(sweep_args)
-def test_fuzz_sweep_arguments(pairs):  # 60 cases
+def test_fuzzed_sweep_arguments_run_or_are_one_line_errors(pairs):  # 60 cases
     d = _where()
     argv = ["sweep", "--no-progress", "--no-theory"]
     for flag, value in pairs:
@@ -202,7 +202,7 @@ SPECS = [
 
 
 @pytest.mark.parametrize("text", SPECS)
-def test_fuzz_sweep_spec_files(text, tmp_path):  # 19 cases
+def test_fuzzed_sweep_spec_files_run_or_are_one_line_errors(text, tmp_path):  # 19 cases
     spec = tmp_path / "spec.toml"
     spec.write_text(text)
     with warnings.catch_warnings():
@@ -261,7 +261,7 @@ def _cuts(n):
     return sorted({0, 1, 2, 3, 4, 10, 22, 30, 64, 100, n - 1, n - 2, n - 22, n - 100} | {n * k // 30 for k in range(1, 30)})
 
 
-def test_fuzz_truncated_checkpoints(ckpt_bytes, tmp_path):  # 43 cases
+def test_truncated_checkpoints_are_one_line_errors_naming_the_file(ckpt_bytes, tmp_path):  # 43 cases
     path = str(tmp_path / "t.ckpt.npz")
     cuts = _cuts(len(ckpt_bytes))
     assert len(cuts) >= 40
@@ -275,7 +275,7 @@ def test_fuzz_truncated_checkpoints(ckpt_bytes, tmp_path):  # 43 cases
 
 @settings(max_examples=60)
 @given(st.lists(st.tuples(st.floats(0.0, 1.0, exclude_max=True), st.integers(1, 255)), min_size=1, max_size=4))
-def test_fuzz_byte_flips_in_checkpoints(ckpt_bytes, flips):  # 60 cases
+def test_byte_flipped_checkpoints_are_refused_or_load_unchanged(ckpt_bytes, flips):  # 60 cases
     data = bytearray(ckpt_bytes)
     for where, x in flips:
         data[int(where * len(data))] ^= x
@@ -364,7 +364,7 @@ def _mutations():
 
 
 @pytest.mark.parametrize("name,mutate,words", _mutations(), ids=[m[0] for m in _mutations()])
-def test_fuzz_crafted_checkpoints(name, mutate, words, ckpt_bytes, tmp_path):  # 38 cases
+def test_crafted_checkpoints_are_refused_naming_the_problem(name, mutate, words, ckpt_bytes, tmp_path):  # 38 cases
     src = tmp_path / "orig.npz"
     src.write_bytes(ckpt_bytes)
     state, meta = C.load(str(src))
@@ -386,7 +386,8 @@ def test_fuzz_crafted_checkpoints(name, mutate, words, ckpt_bytes, tmp_path):  #
 
 
 @pytest.mark.parametrize("name", ["short U", "huge bound", "huge velocities"])
-def test_fuzz_crafted_checkpoints_on_the_command_line(name, ckpt_bytes, tmp_path):  # 3 cases (subprocess: a crash would show)
+def test_crafted_checkpoints_on_the_command_line_are_one_line_errors(name, ckpt_bytes, tmp_path):
+    # 3 cases (subprocess: a crash would show)
     src = tmp_path / "orig.npz"
     src.write_bytes(ckpt_bytes)
     state, meta = C.load(str(src))
@@ -403,7 +404,7 @@ def test_fuzz_crafted_checkpoints_on_the_command_line(name, ckpt_bytes, tmp_path
     assert path in p.stderr
 
 
-def test_fuzz_zip_bomb_header_is_refused_before_reading(tmp_path):  # 1 case
+def test_a_zip_bomb_header_is_refused_before_reading(tmp_path):  # 1 case
     """A member whose npy header claims a huge array: refused from the sizes, nothing allocated."""
     path = str(tmp_path / "bomb.ckpt.npz")
     header = b"\x93NUMPY\x01\x00" + b"v\x00" + b"{'descr': '<f8', 'fortran_order': False, 'shape': (1000000000000,), }"
@@ -482,7 +483,7 @@ def _plans(n, seed):
 
 
 @pytest.mark.parametrize("plan", _plans(4, seed=11), ids=lambda p: "+".join(f"{s.name}@{d:.2f}" for s, d in p))
-def test_fuzz_signals_then_resume_equal_the_uninterrupted_run(plan, reference, tmp_path):  # 4 cases (6 signals)
+def test_signals_then_resume_equal_the_uninterrupted_run(plan, reference, tmp_path):  # 4 cases (6 signals)
     summary, arrays = _npz(_signal_then_resume(tmp_path, plan))
     ref_summary, ref_arrays = reference
     assert summary == ref_summary
@@ -493,7 +494,7 @@ def test_fuzz_signals_then_resume_equal_the_uninterrupted_run(plan, reference, t
 
 @pytest.mark.slow
 @pytest.mark.parametrize("plan", _plans(24, seed=12), ids=lambda p: "+".join(f"{s.name}@{d:.2f}" for s, d in p))
-def test_fuzz_signals_then_resume_many(plan, reference, tmp_path):  # 24 cases (slow)
+def test_many_signal_plans_then_resume_equal_the_uninterrupted_run(plan, reference, tmp_path):  # 24 cases (slow)
     summary, arrays = _npz(_signal_then_resume(tmp_path, plan))
     assert summary == reference[0]
     for k in arrays:
@@ -517,7 +518,7 @@ def _run_together(args, n):
     return results
 
 
-def test_fuzz_two_runs_on_one_output(tmp_path):  # 1 case (2 processes)
+def test_two_runs_on_one_output_leave_one_complete_output(tmp_path):  # 1 case (2 processes)
     out = str(tmp_path / "r.npz")
     run = list(SIGRUN)
     run[run.index("--duration") + 1] = "100"
@@ -531,7 +532,7 @@ def test_fuzz_two_runs_on_one_output(tmp_path):  # 1 case (2 processes)
     assert summary["eta"] is not None
 
 
-def test_fuzz_two_sweeps_on_one_output(tmp_path):  # 1 case (2 processes)
+def test_two_sweeps_on_one_output_leave_one_whole_table(tmp_path):  # 1 case (2 processes)
     out = str(tmp_path / "s.csv")
     args = [sys.executable, "-m", "esmc", "sweep", "--masses", "1", "--phi", "0.2", "--param", "alpha=0.7,0.9",
             "--particles", "300", "--replicas", "2", "--duration", "40", "--no-theory", "--no-progress",
@@ -555,7 +556,7 @@ EXTREME_INT = st.sampled_from([0, 1, 2, 3, 50, 200, 10**6, 10**9, 10**15, -1])
 @settings(max_examples=60)
 @given(particles=EXTREME_INT, replicas=EXTREME_INT, duration=EXTREME, burn_in=EXTREME,
        h=st.one_of(EXTREME, st.just("auto")), shear=EXTREME, bins=st.one_of(st.none(), EXTREME_INT))
-def test_fuzz_far_out_settings_are_refused_or_bounded(particles, replicas, duration, burn_in, h, shear, bins):  # 60
+def test_far_out_settings_are_refused_or_bounded(particles, replicas, duration, burn_in, h, shear, bins):  # 60
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -583,7 +584,7 @@ FAR_MIXTURES = [
 
 
 @pytest.mark.parametrize("mix_kw", FAR_MIXTURES, ids=[str(i) for i in range(len(FAR_MIXTURES))])
-def test_fuzz_far_out_mixtures_give_an_error_or_a_finite_result(mix_kw):  # 6 cases
+def test_far_out_mixtures_give_an_error_or_a_finite_result(mix_kw):  # 6 cases
     mix = granvisc.Mixture(**mix_kw)
     t0 = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:

@@ -28,7 +28,7 @@ def test_granvisc_errors_are_the_same_named_errors():
         granvisc.Mixture(phi=0.1, alpha=0.0)
 
 
-def test_one_parameter_point_at_a_time():
+def test_a_grid_of_mixtures_or_a_non_mixture_is_refused():
     grid = granvisc.Mixture(phi=[0.1, 0.2], alpha=0.9)
     with pytest.raises(ValueError, match="mixture.size must be 1"):
         run(grid)
@@ -105,7 +105,7 @@ def test_results_are_finite_and_complete():
     assert h.eta is None and h.to_dict()["eta"] is None
 
 
-def test_extrapolate_estimator():
+def test_extrapolate_estimator_gives_a_finite_eta_and_an_error_bar():
     r = run(shear=[0.1, 0.2], replicas=4, estimator="extrapolate")
     assert math.isfinite(r.eta) and r.eta_stderr > 0
     assert r.estimator == "extrapolate"

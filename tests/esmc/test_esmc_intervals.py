@@ -32,7 +32,7 @@ def test_plateau_interval_is_student_t_with_r_minus_1_dof():
     assert e["bias"] == 0.0 and math.isnan(e["slope"])
 
 
-def test_two_rate_extrapolation_by_hand():
+def test_two_rate_extrapolation_interval_is_welch_satterthwaite_by_hand():
     y1, y2 = np.array([1.00, 1.02, 0.98]), np.array([0.95, 0.96, 0.94, 0.97])
     x1, x2 = 0.01, 0.03
     v = np.concatenate([y1, y2])
@@ -54,7 +54,7 @@ def test_two_rate_extrapolation_by_hand():
     assert e["bias"] == pytest.approx(v.mean() - eta0, rel=1e-10)
 
 
-def test_auto_estimator():
+def test_auto_estimator_extrapolates_only_with_two_rates_and_a_spread():
     assert resolve_estimator("auto", 2, 8) == "extrapolate"
     assert resolve_estimator("auto", 1, 8) == "plateau"
     assert resolve_estimator("auto", 2, 2) == "plateau"  # one replica per rate: no spread to extrapolate with

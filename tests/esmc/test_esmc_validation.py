@@ -94,7 +94,7 @@ def bias(r):
 def _close(sim, se, want, delta, what):
     tol = K * se + delta
     line = f"{what}: simulated {sim:.5g} +- {se:.2g}, theory {want:.5g}, tolerance {tol:.3g}"
-    print(line)  # the numbers of the closing note: python -m pytest -s tests/test_esmc_validation.py
+    print(line)  # the numbers of the closing note: python -m pytest -s tests/esmc/test_esmc_validation.py
     assert abs(sim - want) <= tol, line
 
 
@@ -210,13 +210,13 @@ def _homogeneous_one(alpha, phi, particles, replicas, duration):
     assert r.eta is None
 
 
-def test_driven_homogeneous_state_one_species():
+def test_driven_homogeneous_state_one_species_is_eqs_55_56_36():
     _homogeneous_one(0.8, 0.2, particles=4000, replicas=4, duration=20.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("alpha,phi", [(0.9, 0.1), (0.8, 0.2), (0.6, 0.0), (0.6, 0.4)])
-def test_driven_homogeneous_state_one_species_slow(alpha, phi):
+def test_driven_homogeneous_state_one_species_is_eqs_55_56_36_slow(alpha, phi):
     _homogeneous_one(alpha, phi, particles=10000, replicas=8, duration=60.0)
 
 
@@ -249,13 +249,13 @@ HOMOGENEOUS = [
 
 
 @pytest.mark.parametrize("kw", HOMOGENEOUS[:1])
-def test_driven_homogeneous_state_binary(kw):
+def test_driven_homogeneous_state_binary_is_the_theorys(kw):
     _homogeneous_binary(kw, particles=10000, replicas=8, duration=30.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("kw", HOMOGENEOUS + [dict(mass_ratio=10.0, x1=0.5, phi=0.2, alpha=0.7)])
-def test_driven_homogeneous_state_binary_slow(kw):
+def test_driven_homogeneous_state_binary_is_the_theorys_slow(kw):
     _homogeneous_binary(kw, particles=10000, replicas=8, duration=60.0)
 
 
@@ -283,13 +283,13 @@ def _fig3(phi, alpha, particles, replicas, duration):
 
 
 @pytest.mark.parametrize("phi,alpha", FIG3[:2])
-def test_fig3_one_species_viscosity(phi, alpha):
+def test_fig3_one_species_viscosity_is_eqs_57_to_59(phi, alpha):
     _fig3(phi, alpha, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("phi,alpha", FIG3)
-def test_fig3_one_species_viscosity_slow(phi, alpha):
+def test_fig3_one_species_viscosity_is_eqs_57_to_59_slow(phi, alpha):
     _fig3(phi, alpha, particles=10000, replicas=10, duration=150.0)
 
 
@@ -316,24 +316,24 @@ def _binary_vs_theory(kw, alpha, particles, replicas, duration):
 
 
 @pytest.mark.parametrize("phi,alpha", FIG5[1:2])
-def test_fig5_binary_viscosity_vs_density(phi, alpha):
+def test_fig5_binary_viscosity_vs_density_is_the_theorys(phi, alpha):
     _binary_vs_theory(dict(mass_ratio=4.0, phi=phi), alpha, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.parametrize("mass_ratio,alpha", FIG6[:1])
-def test_fig6_binary_viscosity_vs_mass_ratio(mass_ratio, alpha):
+def test_fig6_binary_viscosity_vs_mass_ratio_is_the_theorys(mass_ratio, alpha):
     _binary_vs_theory(dict(mass_ratio=mass_ratio, phi=0.2), alpha, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("phi,alpha", FIG5)
-def test_fig5_binary_viscosity_vs_density_slow(phi, alpha):
+def test_fig5_binary_viscosity_vs_density_is_the_theorys_slow(phi, alpha):
     _binary_vs_theory(dict(mass_ratio=4.0, phi=phi), alpha, particles=10000, replicas=10, duration=150.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mass_ratio,alpha", FIG6 + [(1.0, 0.7), (6.0, 0.9)])
-def test_fig6_binary_viscosity_vs_mass_ratio_slow(mass_ratio, alpha):
+def test_fig6_binary_viscosity_vs_mass_ratio_is_the_theorys_slow(mass_ratio, alpha):
     _binary_vs_theory(dict(mass_ratio=mass_ratio, phi=0.2), alpha, particles=10000, replicas=10, duration=150.0)
 
 

@@ -33,7 +33,7 @@ def test_viscosity_json_matches_the_api(capsys):
     assert d["thermostat"] == "free" and d["cumulants"] is False
 
 
-def test_many_species(capsys):
+def test_many_species_json_has_one_gamma_per_species(capsys):
     assert cli.main(["viscosity", "--masses", "4,1,2", "--diameters", "1,1,1.5", "--fractions", ".2,.5,.3",
                      "--phi", "0.3", "--alpha", "0.8", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
@@ -57,7 +57,7 @@ def test_bad_input_is_one_clear_line(args, message):
     assert len(lines) == 1 and message in lines[0] and lines[0].startswith("granvisc: error:")
 
 
-def test_no_physical_solution_exit_code():
+def test_no_physical_solution_exits_3():
     # very strong dissipation, dense: eta_k < 0 in the first Sonine approximation
     out = run("viscosity", "--masses", "1", "--phi", "0.5", "--alpha", "0.05", "--thermostat", "driven")
     r = gv.shear_viscosity(gv.Mixture(masses=[1], phi=0.5, alpha=0.05), on_failure="nan")

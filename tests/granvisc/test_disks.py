@@ -47,7 +47,7 @@ def nu_eta_bdks(alpha, a2, d=2):
     return 3 / (4 * d) * (1 - alpha + 2 * d / 3) * (1 + alpha) * (1 - a2 / 32)
 
 
-def test_dilute_elastic_disks_is_one():
+def test_dilute_elastic_disks_eta_is_one():
     # the first-Sonine Chapman-Enskog viscosity of disks, eta_0 = sqrt(mT/pi)/(2 sigma), in units
     # nT/nu: exactly 1.  Tolerance: a few roundings of the generated rational arithmetic.
     r = gv.shear_viscosity(one_species(phi=0.0, alpha=1.0))
@@ -81,7 +81,7 @@ def test_dense_elastic_disks_gass():
 
 
 @pytest.mark.parametrize("alpha", [1.0, 0.8, 0.5])
-def test_disk_pressure(alpha):
+def test_disk_pressure_is_the_virial_of_the_transfer(alpha):
     """p/(nT) = 1 + 2^(d-2) (1 + alpha) phi chi for one species (the virial of the collisional transfer)."""
     r = gv.shear_viscosity(one_species(phi=PHIS, alpha=alpha))
     np.testing.assert_allclose(r.pressure, 1 + (1 + alpha) * PHIS * henderson(PHIS), rtol=1e-14)
@@ -99,7 +99,7 @@ def test_identical_species_are_one_species():
         np.testing.assert_allclose(b.c[..., 0], o.c[..., 0], rtol=1e-9, atol=1e-13)
 
 
-def test_exchange_of_species():
+def test_exchange_of_species_permutes_the_results():
     # 1 <-> 2: the same mixture with the species listed the other way; tolerance: root search
     mix = gv.Mixture(masses=[4.0, 1.0], diameters=[1.5, 1.0], fractions=[0.3, 0.7], phi=[0.0, 0.2, 0.4],
                      alpha=0.8, dimension=2)
@@ -124,7 +124,7 @@ def test_disks_differ_from_spheres():
     assert s2 == pytest.approx(1.0, rel=1e-14)
 
 
-def test_contact_values_of_disks():
+def test_contact_values_of_disks_are_henderson():
     mix = gv.Mixture(phi=0.3, alpha=0.9, dimension=2)
     np.testing.assert_allclose(mix.chi, henderson(0.3), rtol=1e-15)
     with pytest.raises(ValueError, match="carnahan-starling.*dimension 3"):

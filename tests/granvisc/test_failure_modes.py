@@ -38,7 +38,7 @@ def _env():
 
 
 # ------------------------------------------------------------ 1. data loss
-def test_1_a_foreign_results_folder_is_refused_and_untouched(tmp_path, capsys, monkeypatch):
+def test_a_foreign_results_folder_is_refused_and_untouched(tmp_path, capsys, monkeypatch):
     keep = tmp_path / "keep"
     keep.mkdir()
     (keep / "thesis.txt").write_text("x")
@@ -52,7 +52,7 @@ def test_1_a_foreign_results_folder_is_refused_and_untouched(tmp_path, capsys, m
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep"]
 
 
-def test_1_the_table_inside_its_results_folder_survives(tmp_path, capsys):
+def test_the_table_inside_its_results_folder_survives(tmp_path, capsys):
     d = tmp_path / "d"
     assert cli.main([*SWEEP, "--out", str(d / "t.csv"), "--results", str(d)]) == 0
     rows = (d / "t.csv").read_text().splitlines()
@@ -61,7 +61,7 @@ def test_1_the_table_inside_its_results_folder_survives(tmp_path, capsys):
     assert not [p for p in d.iterdir() if p.suffix in (".json", ".npz")]
 
 
-def test_1_discard_deletes_only_the_store_files(tmp_path):
+def test_discard_deletes_only_the_store_files(tmp_path):
     store = ResultStore(tmp_path / "r")
     store.claim()
     store.save("0123456789abcdef0123", {"v": 1})
@@ -73,7 +73,7 @@ def test_1_discard_deletes_only_the_store_files(tmp_path):
 
 
 # ------------------------------------------------- 2. atomic write targets
-def test_2_a_device_or_fifo_is_never_replaced(tmp_path, capsys):
+def test_a_device_or_fifo_is_never_replaced(tmp_path, capsys):
     fifo = tmp_path / "pipe.csv"
     os.mkfifo(fifo)
     assert cli.main([*SWEEP, "--out", str(fifo)]) == 2
@@ -86,7 +86,7 @@ def test_2_a_device_or_fifo_is_never_replaced(tmp_path, capsys):
         atomic_write(fifo, b"x")
 
 
-def test_2_a_symlink_is_written_through(tmp_path, capsys):
+def test_a_symlink_is_written_through(tmp_path, capsys):
     target = tmp_path / "real.csv"
     target.write_text("old")
     link = tmp_path / "link.csv"
@@ -96,7 +96,7 @@ def test_2_a_symlink_is_written_through(tmp_path, capsys):
     assert target.read_text().splitlines()[0].startswith("mass_ratio")
 
 
-def test_2_a_failed_write_leaves_the_target_and_no_temporary_file(tmp_path, monkeypatch):
+def test_a_failed_write_leaves_the_target_and_no_temporary_file(tmp_path, monkeypatch):
     target = tmp_path / "t.csv"
     target.write_text("old")
 
@@ -110,7 +110,7 @@ def test_2_a_failed_write_leaves_the_target_and_no_temporary_file(tmp_path, monk
 
 
 @pytest.mark.parametrize("mask", [0o022, 0o077, 0o002])
-def test_small_created_files_follow_the_umask(tmp_path, mask):
+def test_created_files_follow_the_umask(tmp_path, mask):
     old = os.umask(mask)
     try:
         atomic_write(tmp_path / "f.csv", b"x")
@@ -119,7 +119,7 @@ def test_small_created_files_follow_the_umask(tmp_path, mask):
     assert stat.S_IMODE(os.stat(tmp_path / "f.csv").st_mode) == 0o666 & ~mask  # what open(..., "w") would give
 
 
-def test_small_a_replaced_file_keeps_its_mode(tmp_path):
+def test_a_replaced_file_keeps_its_mode(tmp_path):
     f = tmp_path / "f.csv"
     f.write_text("old")
     os.chmod(f, 0o640)
@@ -153,7 +153,7 @@ def _assert_engines_agree(mix):
 
 @pytest.mark.numba
 @pytest.mark.parametrize("s", [3, 4, 5])
-def test_4_python_and_numba_agree_on_far_out_points(s):
+def test_python_and_numba_agree_on_far_out_points(s):
     """150 random points per s with masses over 6 decades: same status, same value (was 2-5 % disagreement)."""
     ok = _assert_engines_agree(_far_out(150, s, seed=100 + s))
     assert ok.mean() > 0.9  # the far-out range mostly has solutions (the 50-digit Newton confirms them)
@@ -162,12 +162,12 @@ def test_4_python_and_numba_agree_on_far_out_points(s):
 @pytest.mark.numba
 @pytest.mark.slow
 @pytest.mark.parametrize("s", [3, 4, 5])
-def test_4_python_and_numba_agree_on_many_far_out_points(s):
+def test_python_and_numba_agree_on_many_far_out_points(s):
     _assert_engines_agree(_far_out(3000, s, seed=200 + s))
 
 
 @pytest.mark.numba
-def test_4_the_answer_does_not_depend_on_the_batch_size():
+def test_the_answer_does_not_depend_on_the_batch_size():
     """One point alone (python engine) and 64 copies (numba): the same status and eta."""
     mix1 = _far_out(40, 3, seed=7)
     for p in range(mix1.size):
@@ -183,7 +183,7 @@ def test_4_the_answer_does_not_depend_on_the_batch_size():
 
 
 @pytest.mark.numba
-def test_4_roots_the_old_stop_rule_rejected_are_real():
+def test_roots_below_a_residual_cut_of_the_rates_are_real_at_50_digits():
     """Points where the old residual cut (1e-10 of the rates) said 'no root': the 50-digit Newton finds it."""
     sys.path.insert(0, os.path.dirname(os.path.dirname(__file__)))  # tests/, the shared helpers
     import _mp_reference as R
@@ -209,17 +209,17 @@ def test_4_roots_the_old_stop_rule_rejected_are_real():
 # -------------------------------------------------------- 5. strict bools
 @pytest.mark.parametrize("text,value", [("true", True), ("False", False), ("YES", True), ("no", False), ("1", True),
                                         ("0", False), (" off ", False), (True, True), (0, False)])
-def test_5_strict_bool_accepts_the_documented_words(text, value):
+def test_strict_bool_accepts_the_documented_words(text, value):
     assert strict_bool(text, "x") is value
 
 
 @pytest.mark.parametrize("bad", ["maybe", "", "2", 2, -1, 0.5, None, [], "nein"])
-def test_5_strict_bool_rejects_everything_else_naming_the_parameter(bad):
+def test_strict_bool_rejects_everything_else_naming_the_parameter(bad):
     with pytest.raises(ValueError, match="cumulants"):
         strict_bool(bad, "cumulants")
 
 
-def test_5_api_cumulants_string_is_an_error():
+def test_a_cumulants_string_in_the_api_is_an_error():
     mix = gv.Mixture(**BASE)
     for bad in ("False", "false", "yes", None, 2.0):
         with pytest.raises(ValueError, match="cumulants"):
@@ -228,7 +228,7 @@ def test_5_api_cumulants_string_is_an_error():
         theory_sweep(BASE, {"phi": [0.1]}, cumulants="False", workers=1)
 
 
-def test_5_spec_cumulants_false_string_means_false(tmp_path, capsys):
+def test_spec_cumulants_false_string_means_false(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text('[grid]\nphi = [0.1, 0.2]\n[theory]\ncumulants = "false"\n')
     out = tmp_path / "o.csv"
@@ -243,7 +243,7 @@ def test_5_spec_cumulants_false_string_means_false(tmp_path, capsys):
 
 
 # ----------------------------------------------------- 6. state of another mixture
-def test_6_a_state_of_another_mixture_is_refused():
+def test_a_state_of_another_mixture_is_refused():
     a = gv.Mixture(**BASE)
     b = gv.Mixture(**{**BASE, "mass_ratio": 1.5})
     with pytest.raises(ValueError, match="different mixture"):
@@ -261,7 +261,7 @@ def test_6_a_state_of_another_mixture_is_refused():
 
 
 # ------------------------------------------------------ 7. immutability
-def test_7_a_mixture_cannot_be_changed_after_construction():
+def test_a_mixture_cannot_be_changed_after_construction():
     m = gv.Mixture(**BASE)
     first = float(gv.shear_viscosity(m).eta)
     for name, value in (("phi", 0.4), ("alpha_ij", 5.0), ("masses", [1, 2]), ("_chi", None)):
@@ -276,7 +276,7 @@ def test_7_a_mixture_cannot_be_changed_after_construction():
         m.replace(alpha=5.0)
 
 
-def test_7_changing_the_callers_array_does_not_reach_the_mixture():
+def test_changing_the_callers_array_does_not_reach_the_mixture():
     masses = np.array([4.0, 1.0])
     m = gv.Mixture(masses=masses, phi=0.2, alpha=0.9)
     eta = float(gv.shear_viscosity(m).eta)
@@ -284,7 +284,7 @@ def test_7_changing_the_callers_array_does_not_reach_the_mixture():
     assert float(gv.shear_viscosity(m).eta) == eta
 
 
-def test_7_a_mixture_pickles():
+def test_a_pickled_mixture_gives_the_same_viscosity():
     import pickle
 
     m = gv.Mixture(**BASE)
@@ -292,7 +292,7 @@ def test_7_a_mixture_pickles():
 
 
 # -------------------------------------------------- 8. lists mean arrays
-def test_8_nested_lists_and_arrays_mean_the_same():
+def test_nested_lists_and_arrays_mean_the_same():
     nested = [[1.0, 2.0], [3.0, 4.0]]
     a = gv.Mixture(masses=nested, phi=0.2, alpha=0.9)
     b = gv.Mixture(masses=np.array(nested), phi=0.2, alpha=0.9)
@@ -305,13 +305,13 @@ def test_8_nested_lists_and_arrays_mean_the_same():
 # ------------------------------------------------ smaller: numeric inputs
 @pytest.mark.parametrize("name,bad", [("phi", "0.2"), ("phi", True), ("alpha", "0.9"), ("x1", False), ("phi", None),
                                       ("mass_ratio", 2 + 0j), ("phi", ["0.1"]), ("alpha", np.array([True]))])
-def test_small_non_numbers_are_refused_naming_the_parameter(name, bad):
+def test_non_numbers_are_refused_naming_the_parameter(name, bad):
     kw = {**BASE, name: bad}
     with pytest.raises(ValueError, match=name):
         gv.Mixture(**kw)
 
 
-def test_small_describe_names_unknown_bits():
+def test_describe_names_unknown_bits():
     assert gst.describe(128) == "unknown status bit 128"
     assert "unknown status bit 256" in gst.describe(1 | 256) and gst.REASONS[1] in gst.describe(1 | 256)
 
@@ -326,7 +326,7 @@ def _corrupt_all(results):
     return files
 
 
-def test_9_damaged_blocks_count_as_missing_with_a_warning(tmp_path):
+def test_damaged_blocks_count_as_missing_with_a_warning(tmp_path):
     grid = {"phi": np.linspace(0.05, 0.3, 6)}
     ref, _ = theory_sweep(BASE, grid, chunk=2, workers=1)
     r = tmp_path / "r"
@@ -341,7 +341,7 @@ def test_9_damaged_blocks_count_as_missing_with_a_warning(tmp_path):
         np.testing.assert_array_equal(table[k], ref[k])
 
 
-def test_9_a_block_of_the_wrong_shape_is_recomputed(tmp_path):
+def test_a_block_of_the_wrong_shape_is_recomputed(tmp_path):
     grid = {"phi": np.linspace(0.05, 0.3, 4)}
     r = tmp_path / "r"
     ref, _ = theory_sweep(BASE, grid, chunk=2, results_dir=r, workers=1)
@@ -356,7 +356,7 @@ def test_9_a_block_of_the_wrong_shape_is_recomputed(tmp_path):
     np.testing.assert_array_equal(table["eta"], ref["eta"])
 
 
-def test_9_the_generic_runner_recomputes_damaged_json_blocks(tmp_path):
+def test_the_generic_runner_recomputes_damaged_json_blocks(tmp_path):
     """The ESMC sweep's blocks are JSON documents in the same store: the runner handles them alike."""
     store = ResultStore(tmp_path / "r")
     tasks = [engine.Task(key=key_of({"i": i}), func="json:loads", args={"s": json.dumps({"v": i})})
@@ -372,7 +372,7 @@ def test_9_the_generic_runner_recomputes_damaged_json_blocks(tmp_path):
 
 # ---------------------------------------------- 11. unwritable outputs
 @pytest.mark.parametrize("case", ["proc", "directory", "under_a_file", "results_is_a_file"])
-def test_11_unwritable_outputs_are_one_line_before_any_work(tmp_path, capsys, case, monkeypatch):
+def test_unwritable_outputs_are_one_line_before_any_work(tmp_path, capsys, case, monkeypatch):
     f = tmp_path / "file.csv"
     f.write_text("x")
     args = {"proc": ["--out", "/proc/x.csv"], "directory": ["--out", str(tmp_path)],
@@ -386,7 +386,7 @@ def test_11_unwritable_outputs_are_one_line_before_any_work(tmp_path, capsys, ca
     assert not called  # refused before any computing
 
 
-def test_11_viscosity_on_a_full_stdout_is_one_line():
+def test_viscosity_on_a_full_stdout_is_one_line():
     if not os.path.exists("/dev/full"):
         pytest.skip("no /dev/full")
     with open("/dev/full", "w") as full:
@@ -412,7 +412,7 @@ def _slow_sweep_cmd(tmp_path, workers):
 
 
 @pytest.mark.parametrize("sig,code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_12_a_signal_is_one_line_and_keeps_finished_blocks(tmp_path, sig, code):
+def test_a_signal_is_one_line_and_keeps_finished_blocks(tmp_path, sig, code):
     cmd = _slow_sweep_cmd(tmp_path, 2)
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
     parts = tmp_path / "o.csv.parts"
@@ -435,7 +435,7 @@ def test_12_a_signal_is_one_line_and_keeps_finished_blocks(tmp_path, sig, code):
     assert not [w for w in workers if w.is_running() and w.status() != "zombie"]
 
 
-def test_13_pool_workers_die_with_a_killed_parent(tmp_path):
+def test_pool_workers_die_with_a_killed_parent(tmp_path):
     p = subprocess.Popen(_slow_sweep_cmd(tmp_path, 2), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                          env=_env())
     try:
@@ -459,7 +459,7 @@ def test_13_pool_workers_die_with_a_killed_parent(tmp_path):
     assert not alive
 
 
-def test_13_a_huge_grid_is_refused_before_allocating(capsys):
+def test_a_huge_grid_is_refused_before_allocating(capsys):
     with pytest.raises(SystemExit) as e:  # argparse reports a bad --param value with exit status 2
         cli.main(["sweep", "--param", "phi=0:0.4:1000000000000", "--out", "x.csv"])
     assert e.value.code == 2
@@ -469,7 +469,7 @@ def test_13_a_huge_grid_is_refused_before_allocating(capsys):
     assert MAX_GRID_POINTS >= 10**6
 
 
-def test_13_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, capsys, monkeypatch):
+def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, capsys, monkeypatch):
     pytest.importorskip("dask.distributed")
     monkeypatch.setattr(engine, "DASK_CONNECT_TIMEOUT_S", 1.0)
     t0 = time.perf_counter()
@@ -479,7 +479,7 @@ def test_13_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, ca
     assert "tcp://127.0.0.1:1" in err and err.count("\n") == 1
 
 
-def test_13_an_unknown_mixture_key_in_a_spec_is_named(tmp_path, capsys):
+def test_an_unknown_mixture_key_in_a_spec_is_named(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text('[mixture]\nmass_ratoi = 2.0\n[grid]\nphi = [0.1]\n')
     assert cli.main(["sweep", str(spec), "--out", str(tmp_path / "o.csv")]) == 2
@@ -489,14 +489,14 @@ def test_13_an_unknown_mixture_key_in_a_spec_is_named(tmp_path, capsys):
 
 
 # ------------------------------------------------------- 14. engine by cost
-def test_14_engine_is_chosen_by_cost():
+def test_auto_engine_is_chosen_by_cost():
     assert _engine.choose("auto", 1, 100) == "numba"
     assert _engine.choose("auto", 1, 2) == "python" and _engine.choose("auto", 64, 2) == "numba"
     assert _engine.choose("auto", 10, 3) == "python" and _engine.choose("auto", 19, 3) == "numba"
 
 
 @pytest.mark.numba
-def test_14_many_species_single_point_is_fast_and_the_same_on_both_engines():
+def test_many_species_single_point_is_fast_and_the_same_on_both_engines():
     rng = np.random.default_rng(3)
     s = 12
     mix = gv.Mixture(masses=rng.uniform(0.5, 2, s), diameters=rng.uniform(0.8, 1.2, s), phi=0.2, alpha=0.9)
@@ -511,6 +511,6 @@ def test_14_many_species_single_point_is_fast_and_the_same_on_both_engines():
     assert time.perf_counter() - t0 < 5.0
 
 
-def test_fuzz_found_a_parquet_out_name_would_overwrite_its_csv(tmp_path, capsys):
+def test_a_parquet_out_name_is_refused_before_it_overwrites_its_csv(tmp_path, capsys):
     assert cli.main([*SWEEP, "--out", str(tmp_path / "g.parquet")]) == 2
     assert "CSV name" in capsys.readouterr().err and not list(tmp_path.iterdir())

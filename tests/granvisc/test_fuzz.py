@@ -85,7 +85,7 @@ def viscosity_args(draw):
 
 @FUZZ
 @given(args=viscosity_args())
-def test_fuzz_viscosity_cli(args):
+def test_fuzzed_viscosity_arguments_exit_cleanly(args):
     code, out, err = _main(args)
     _assert_clean_exit(code, err)
     if code == 0:
@@ -109,7 +109,7 @@ def param_spec(draw):
 @given(params=st.lists(param_spec(), min_size=0, max_size=2), extra=st.lists(st.sampled_from(
     [["--chunk", "0"], ["--chunk", "2"], ["--workers", "0"], ["--thermostat", "free"], ["--no-cumulants"],
      ["--masses", "1,2,3"], ["--phi", "0.7"], ["--keep-results"], ["--dask-local", "0"]]), max_size=2))
-def test_fuzz_sweep_cli(tmp_path_factory, params, extra):
+def test_fuzzed_sweep_arguments_exit_cleanly(tmp_path_factory, params, extra):
     d = tmp_path_factory.mktemp("cli")
     argv = ["sweep", "--out", str(d / "o.csv"), "--no-progress", "--workers", "1"]
     for p in params:
@@ -159,7 +159,7 @@ def spec_text(draw):
 
 @FUZZ
 @given(text=spec_text())
-def test_fuzz_spec_files(tmp_path_factory, text):
+def test_fuzzed_spec_files_exit_cleanly_and_are_untouched(tmp_path_factory, text):
     d = tmp_path_factory.mktemp("spec")
     spec = d / "s.toml"
     spec.write_text(text)
@@ -286,7 +286,7 @@ MOMENTS = [round(float(t), 2) for t in np.random.default_rng(12).uniform(0.0, 0.
 @pytest.mark.parametrize("workers", [1, 2])
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 @pytest.mark.parametrize("moment", MOMENTS[:2])
-def test_signals_at_random_moments_then_resume(tmp_path, workers, sig, moment):
+def test_a_sweep_signalled_at_random_moments_resumes_to_the_bit_for_bit_table(tmp_path, workers, sig, moment):
     import psutil
 
     out = tmp_path / "o.csv"
@@ -325,7 +325,7 @@ def test_signals_at_random_moments_then_resume(tmp_path, workers, sig, moment):
 
 
 # ------------------------------------------------- two writers, one output
-def test_two_writers_on_one_output(tmp_path):
+def test_two_writers_on_one_output_both_finish_with_one_table(tmp_path):
     out = tmp_path / "o.csv"
     cmd = _sweep_cmd(out, 1)
     ps = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env()) for _ in range(2)]

@@ -39,12 +39,12 @@ def test_bad_input_names_the_parameter(kwargs, pattern):
         gv.Mixture(**kw)
 
 
-def test_dense_warning():
+def test_phi_above_one_half_warns():
     with pytest.warns(gv.GranviscWarning, match="phi > 0.5"):
         gv.Mixture(phi=0.55, alpha=0.9)
 
 
-def test_bad_calculation_options():
+def test_bad_calculation_options_are_refused_naming_them():
     mix = gv.Mixture(phi=0.2, alpha=0.9)
     with pytest.raises(ValueError, match="thermostat must be one of"):
         gv.shear_viscosity(mix, thermostat="hot")
@@ -56,14 +56,14 @@ def test_bad_calculation_options():
         gv.shear_viscosity({"phi": 0.2})
 
 
-def test_bad_contact_model_output():
+def test_bad_contact_model_output_is_refused():
     with pytest.raises(ValueError, match="not symmetric"):
         gv.Mixture(phi=0.2, alpha=0.9, masses=[1, 2], contact=lambda p, x, d: np.array([[1.0, 2.0], [3.0, 1.0]])).chi
     with pytest.raises(ValueError, match=r"outside \(0, inf\)"):
         gv.Mixture(phi=0.2, alpha=0.9, contact=lambda p, x, d: -np.ones((2, 2))).chi
 
 
-def test_pluggable_contact_model():
+def test_a_user_contact_model_is_used_as_given():
     """A user contact model is used as given: chi = 1 at phi = 0.2 equals the 'boltzmann' model."""
     mine = gv.Mixture(phi=0.2, alpha=0.9, mass_ratio=3.0, contact=lambda p, x, d: np.ones(np.shape(p) + (2, 2)))
     named = gv.Mixture(phi=0.2, alpha=0.9, mass_ratio=3.0, contact="boltzmann")
@@ -71,13 +71,13 @@ def test_pluggable_contact_model():
     np.testing.assert_array_equal(mine.chi, 1.0)
 
 
-def test_carnahan_starling_one_species():
+def test_one_species_chi_is_carnahan_starling():
     phi = np.linspace(0, 0.5, 11)
     chi = gv.Mixture(masses=[1.0], phi=phi, alpha=1.0).chi[..., 0, 0]
     np.testing.assert_allclose(chi, (1 - phi / 2) / (1 - phi) ** 3, rtol=1e-14)
 
 
-def test_broadcasting_grid():
+def test_a_broadcast_grid_equals_point_by_point_calls():
     """Parameters broadcast: a (3, 4) grid in one call equals point-by-point calls."""
     mr = np.array([1.0, 2.0, 4.0, 8.0])
     phi = np.array([[0.0], [0.2], [0.4]])

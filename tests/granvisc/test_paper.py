@@ -18,7 +18,7 @@ def _crossing(which, alpha, **mixture):
 
 
 @pytest.mark.parametrize("alpha", [0.8, 0.9, 0.99])
-def test_fig2_one_species_threshold(alpha):
+def test_fig2_one_species_crossing_is_at_phi_0_16(alpha):
     """'phi_0(alpha) ~ 0.16, while the corresponding values for the kinetic and collisional parts are
     0.23 and 0.05', practically independent of alpha in 0.8 <= alpha <= 1.
 
@@ -33,7 +33,7 @@ def test_fig2_one_species_threshold(alpha):
 
 
 @pytest.mark.parametrize("alpha", [0.7, 0.8, 0.9])
-def test_fig5_mixture_threshold(alpha):
+def test_fig5_mixture_crossing_is_at_phi_0_22(alpha):
     """Fig. 5 (m1/m2 = 4, sigma1/sigma2 = 1, x1 = 1/2): 'phi_0(alpha) ~ 0.22' (two digits, +-0.005)."""
     assert _crossing("eta", alpha, mass_ratio=4.0, size_ratio=1.0, x1=0.5) == pytest.approx(0.22, abs=0.005)
 

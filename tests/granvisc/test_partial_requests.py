@@ -42,7 +42,7 @@ def test_a_given_state_is_reused(thermostat):
         np.testing.assert_allclose(getattr(reused, key), getattr(fresh, key), rtol=1e-12, atol=1e-15, err_msg=key)
 
 
-def test_state_must_match():
+def test_a_state_of_other_options_or_shape_is_refused():
     mix = _grid(n=5)
     state = gv.homogeneous_state(mix, cumulants=False)
     with pytest.raises(ValueError, match="cumulants=False"):

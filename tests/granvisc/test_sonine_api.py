@@ -4,7 +4,7 @@
 fields ``sonine`` and ``truncation_error``, the status bit ``SONINE_UNCONVERGED``, the same
 in ``kinetic_viscosity`` / ``homogeneous_state``, the CLI (``--sonine``, ``--rtol``,
 ``--cumulants``) and the sweeps (``[theory] sonine``; columns ``sonine``, ``truncation_error``).
-The physics of the order-N system is tested in ``tests/test_sonine.py``.
+The physics of the order-N system is tested in ``tests/granvisc/test_sonine_dilute.py``.
 """
 
 from __future__ import annotations
@@ -121,7 +121,7 @@ def test_auto_unconverged_sets_the_soft_bit():
     assert s.status & gst.SONINE_UNCONVERGED and s.truncation_error > 1e-4
 
 
-def test_status_bit_is_a_new_soft_bit():
+def test_sonine_unconverged_is_a_soft_bit_of_its_own():
     b = gst.SONINE_UNCONVERGED
     assert b & (b - 1) == 0  # one bit
     assert b & gst.KNOWN and not b & gst.FATAL
@@ -225,7 +225,7 @@ def test_no_physical_solution_still_raises_or_flags():
     assert r.ok[0] and np.isfinite(r.eta[0])
 
 
-def test_as_dict_is_json():
+def test_as_dict_is_json_serialisable():
     d = gv.shear_viscosity(_batch(), sonine="auto").as_dict()
     assert d["sonine"] and all(isinstance(v, int) for v in d["sonine"])
     assert len(d["truncation_error"]) == 4
@@ -234,7 +234,7 @@ def test_as_dict_is_json():
 
 
 # ------------------------------------------------------------------ CLI
-def test_cli_sonine_auto_json(capsys):
+def test_cli_sonine_auto_json_is_the_api_result(capsys):
     assert cli.main(["--sonine", "auto", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     ref = gv.shear_viscosity(gv.Mixture(**cli.DEFAULTS), sonine="auto")

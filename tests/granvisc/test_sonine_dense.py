@@ -4,7 +4,7 @@ Expected values come from the literature or from independent computations, never
 under test: cubature of the defining integrals (the shift term (C2), the collision moments), the
 first-Sonine results of the existing engine (N = 1), the one-species van Noije-Ernst state, the
 exchange of identical species, and a 50-digit rendering of the order-N system.  (Moved from
-tests/test_sonine.py, which keeps the matrix elements and the dilute solver.)
+tests/granvisc/test_sonine_dilute.py, which keeps the matrix elements and the dilute solver.)
 """
 
 import math
@@ -90,7 +90,7 @@ def test_lambda_sonine_against_cubature_of_c2(point):  # ~3.5 s each (655k nodes
 
 
 @pytest.mark.sympy
-def test_lambda_p0_is_todays_lambda_symbolically():
+def test_lambda_p0_is_the_first_sonine_lambda_symbolically():
     import sympy as sp
 
     from derivations import sonine_enskog as SE
@@ -140,7 +140,7 @@ def test_collisional_transfer_sees_only_the_leading_coefficient():
 
 @pytest.mark.parametrize("bi, bj, mji, a", [(0.7, 1.9, 0.3, 0.8), (1.0, 1e-3, 0.9, 0.5), (1.0, 1e3, 1e-3, 0.2),
                                             (0.2, 0.25, 0.5, 0.999999), (1 / 2.6, 3.7 / 2.6, 3.7 / 4.7, 0.9)])
-def test_enskog_float_against_50_digits(bi, bj, mji, a):
+def test_enskog_float_elements_agree_with_50_digits(bi, bj, mji, a):
     mpmath.mp.dps = 50
     args = (mpmath.mpf(bi), mpmath.mpf(bj), mpmath.mpf(mji), mpmath.mpf(a))
     f, g = FE.lambda_sonine(bi, bj, mji, a), QE.lambda_sonine(*args)
@@ -163,7 +163,7 @@ def test_enskog_float_against_50_digits(bi, bj, mji, a):
 
 @pytest.mark.parametrize("thermostat", ["driven", "free"])
 @pytest.mark.parametrize("cumulants", [True, False])
-def test_dense_order_one_is_todays_result(thermostat, cumulants):
+def test_dense_order_one_is_the_first_sonine_result(thermostat, cumulants):
     mix = gv.Mixture(mass_ratio=[1.0, 4.0, 0.1, 10.0, 1.0], size_ratio=[1.0, 1.5, 0.7, 2.0, 1.0],
                      x1=[0.5, 0.3, 0.9, 0.2, 0.5], phi=[0.2, 0.2, 0.35, 0.1, 0.45], alpha=[1.0, 0.8, 0.6, 0.5, 0.9])
     ref = gv.shear_viscosity(mix, thermostat, cumulants)
@@ -179,7 +179,7 @@ def test_dense_order_one_is_todays_result(thermostat, cumulants):
 
 
 @pytest.mark.parametrize("n", [2, 4, 6])
-def test_dense_exchange_and_identical_species(n):
+def test_dense_exchange_and_identical_species_change_nothing(n):
     mix = gv.Mixture(mass_ratio=[4.0, 0.3], size_ratio=[1.3, 0.8], x1=[0.4, 0.7], phi=0.25,
                      alpha_ij=[[[0.8, 0.7], [0.7, 0.9]], [[0.95, 0.6], [0.6, 0.75]]])
     r, q = GS.shear_viscosity_sonine(mix, n), GS.shear_viscosity_sonine(_swap(mix), n)
@@ -239,7 +239,7 @@ def test_elastic_dense_binary_converges_monotonically():
 
 
 @pytest.mark.parametrize("thermostat", ["driven", "free"])
-def test_inelastic_dense_sequences(thermostat):
+def test_inelastic_dense_sequences_converge(thermostat):
     one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.2, alpha=[0.9, 0.7])
     two = gv.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=[0.9, 0.7])
     for mix, name in ((one, "one species"), (two, "m1/m2 = 4, x1 = 1/2")):
@@ -258,7 +258,7 @@ def _wmat(mix):
     return m, x, x[:, None, :] * sig**2 * chi, alpha, d
 
 
-def test_order_two_moment_equations_are_todays_state():
+def test_order_two_moment_equations_give_the_first_sonine_state():
     """K = 2 through the new moment equations (own root from a perturbed start) = the library's (35) state."""
     mix = gv.Mixture(mass_ratio=[4.0, 0.1, 10.0, 1.0], size_ratio=[1.0, 0.7, 2.0, 1.3], x1=[0.5, 0.9, 0.2, 0.4],
                      phi=[0.0, 0.35, 0.1, 0.2], alpha_ij=[[[0.9, 0.8], [0.8, 0.7]]] * 4)
@@ -337,7 +337,7 @@ def test_one_species_sonine_coefficients_against_a_direct_moment_integration(K):
         print(f"  alpha = {a_}: " + "  ".join(f"{v:+.6f}" for v in row))
 
 
-def test_sonine_coefficients_table_and_binary_state():
+def test_sonine_coefficients_stay_near_van_noije_ernst_and_the_binary_state_is_symmetric():
     al = np.array([0.9, 0.8, 0.7, 0.6, 0.5])
     one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=al)
     print("\none species: a_2 (K = 2), a_2, a_3 (K = 3), a_2, a_3 (K = 5); van Noije-Ernst a_2")

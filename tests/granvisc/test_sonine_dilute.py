@@ -47,7 +47,7 @@ def test_norms_and_dilation_follow_the_laguerre_recurrences():
 
 # ------------------------------------------------------------------ N = 1 is today's tau
 @pytest.mark.sympy
-def test_first_order_is_todays_tau():
+def test_first_order_is_the_first_sonine_tau():
     """p = q = 0 of both slots equals the existing engine's (C7)-(C8) pair terms at c = 0, symbolically."""
     import sympy as sp
 
@@ -58,7 +58,7 @@ def test_first_order_is_todays_tau():
     assert sp.simplify(S.tau_second_slot_pair(1)[0][0] - V.tau_second_slot_pair()[0]) == 0
 
 
-def test_first_order_generated_equals_todays_generated_tau():
+def test_first_order_generated_equals_the_generated_first_sonine_tau():
     """The float renderings agree too (different expression forms: 1e-14 relative, a few roundings)."""
     from granvisc._generated import pairs as P
 
@@ -83,7 +83,7 @@ def test_second_sonine_is_chapman_cowling_exactly():
     assert ratio == 1 + sp.Rational(3, 202)
 
 
-def test_pekeris_alterman_convergence():
+def test_elastic_one_species_converges_to_pekeris_alterman():
     seq = _elastic_sequence(Q.NMAX_ELASTIC)
     print("\nelastic one species, dilute: eta_N / eta_1")
     for n, r in enumerate(seq, 1):
@@ -146,7 +146,7 @@ def test_elastic_equal_temperature_reciprocity():
 # ------------------------------------------------------------------ float vs 50 digits
 @pytest.mark.parametrize("bi, bj, mji, a", [(0.7, 1.9, 0.3, 0.8), (1.0, 1e-3, 0.9, 0.5), (1.0, 1e3, 1e-3, 0.2),
                                             (0.2, 0.25, 0.5, 0.999999), (1 / 2.6, 3.7 / 2.6, 3.7 / 4.7, 0.9)])
-def test_float_against_50_digits(bi, bj, mji, a):
+def test_float_elements_agree_with_50_digits(bi, bj, mji, a):
     mpmath.mp.dps = 50
     f = F.tau_pair(bi, bj, mji, 1 - mji, a)
     g = Q.tau_pair(mpmath.mpf(bi), mpmath.mpf(bj), mpmath.mpf(mji), 1 - mpmath.mpf(mji), mpmath.mpf(a))
@@ -235,7 +235,7 @@ def test_generated_equals_the_derivation_at_a_rational_point():  # ~20 s (SymPy 
                 exact = mpmath.mpf(sp.N(T[p][q].value(sp.Rational(7, 3), A) * mass, 60))
                 k = slot * N * N + p * N + q
                 assert abs(g[k] - exact) < mpmath.mpf(10) ** -40 * abs(exact)  # the twin is exact to ~50 digits
-                assert abs(f[k] - float(exact)) < 1e-8 * abs(float(exact))  # as test_float_against_50_digits
+                assert abs(f[k] - float(exact)) < 1e-8 * abs(float(exact))  # as test_float_elements_agree_with_50_digits
 
 
 # ================================================================== stage 2: the dilute solver
@@ -251,7 +251,7 @@ def _binary(**kw):
 
 @pytest.mark.parametrize("thermostat", ["driven", "free"])
 @pytest.mark.parametrize("cumulants", [True, False])
-def test_order_one_is_todays_result(thermostat, cumulants):
+def test_order_one_is_the_first_sonine_result(thermostat, cumulants):
     mix = gv.Mixture(mass_ratio=[1.0, 4.0, 0.1], size_ratio=[1.0, 1.5, 0.7], x1=[0.5, 0.3, 0.9], phi=0.0,
                      alpha=[1.0, 0.8, 0.6])
     ref = gv.shear_viscosity(mix, thermostat, cumulants)
@@ -266,7 +266,7 @@ def test_order_one_is_todays_result(thermostat, cumulants):
 
 
 @pytest.mark.parametrize("n", range(1, GS.NMAX + 1))
-def test_exchange_identical_species_and_tracer_at_every_order(n):
+def test_exchange_identical_species_and_tracer_limits_hold_at_every_order(n):
     mix = gv.Mixture(mass_ratio=[4.0, 0.3], size_ratio=[1.3, 0.8], x1=[0.4, 0.7], phi=0.0,
                      alpha_ij=[[[0.8, 0.7], [0.7, 0.9]], [[0.95, 0.6], [0.6, 0.75]]])
     e, ei, _ = GS.kinetic_viscosity_sonine(mix, n)
@@ -290,7 +290,7 @@ def test_exchange_identical_species_and_tracer_at_every_order(n):
     assert et / nu_t == pytest.approx(ep / nu_p, rel=1e-7)  # O(x_1) = 1e-9 times O(10) coefficients
 
 
-def test_elastic_mixtures_converge():
+def test_elastic_mixtures_converge_monotonically_from_below():
     mix = gv.Mixture(mass_ratio=[1.0, 4.0, 10.0], size_ratio=[1.0, 1.0, 2.0], x1=[0.5, 0.5, 0.2], phi=0.0, alpha=1.0)
     seq = np.array([GS.kinetic_viscosity_sonine(mix, n)[0] for n in range(1, GS.NMAX + 1)])
     ratio = seq / seq[0]
@@ -304,7 +304,7 @@ def test_elastic_mixtures_converge():
     assert np.all(d[-1] / seq[-1] < 5e-5)  # measured 6e-6 (m1/m2 = 4), 2.7e-5 (m1/m2 = 10, s1/s2 = 2)
 
 
-def test_inelastic_sequence_and_auto():
+def test_inelastic_sequences_converge_and_auto_stops():
     mix = gv.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.0, alpha=[0.9, 0.7])
     for thermostat in ("driven", "free"):
         seq = np.array([GS.kinetic_viscosity_sonine(mix, n, thermostat)[0] for n in range(1, GS.NMAX + 1)])

@@ -6,7 +6,7 @@ Chapman-Enskog theory of disks (second approximation 1 + 1/50 of the first; Gass
 (205/202, Chapman & Cowling), the d-dimensional closed forms of van Noije & Ernst (Granular Matter
 1, 57 (1998)) for a_2 and of Brey, Dufty, Kim & Santos (PRE 58, 4638 (1998)) for the Maxwellian
 first-Sonine viscosity, written out here, the first-Sonine kernel (granvisc._kernel, tested against
-the literature in tests/test_dimension2.py), and the ESMC of benchmarks/esmc_2d_points.json.
+the literature in tests/granvisc/test_disks.py), and the ESMC of benchmarks/esmc_2d_points.json.
 """
 
 from __future__ import annotations
@@ -87,7 +87,7 @@ def test_order_one_matches_the_first_sonine_kernel(cumulants, thermostat):
         assert float(getattr(own, k)) == pytest.approx(float(getattr(ref, k)), rel=1e-13, abs=0), k
 
 
-def test_order_one_maxwellian_free_cooling_closed_form():
+def test_order_one_maxwellian_free_cooling_is_the_closed_form():
     # Brey-Dufty-Kim-Santos in d dimensions with a_2 = 0 (Maxwellian f0), dilute, free cooling:
     # eta/eta_0 = 1/(nu_eta* - zeta*/2), nu_eta* = 3/(4d) (1 - alpha + 2d/3)(1 + alpha),
     # zeta* = (d + 2)/(4d) (1 - alpha^2) in units of nu_0 = nT/eta_0; eta_0* = 1 at d = 2 in the library's units
@@ -113,7 +113,7 @@ def test_identical_species_are_one_species(n):
 
 
 @pytest.mark.parametrize("n", range(2, GS.NMAX + 1))
-def test_exchange_of_species(n):
+def test_exchange_of_species_permutes_the_results_at_every_order(n):
     a = gv.Mixture(phi=0.2, alpha_ij=[[0.7, 0.8], [0.8, 0.9]], masses=(4.0, 1.0), diameters=(1.3, 1.0),
                    fractions=(0.3, 0.7), dimension=2)
     b = gv.Mixture(phi=0.2, alpha_ij=[[0.9, 0.8], [0.8, 0.7]], masses=(1.0, 4.0), diameters=(1.0, 1.3),
@@ -211,5 +211,5 @@ def test_compiled_and_numpy_engines_agree_for_disks():
         np.testing.assert_array_equal(a.sonine, b.sonine)
         for k in ("eta", "eta_kinetic", "eta_kinetic_species", "eta_collisional", "pressure"):
             # compiled vs NumPy pair cores and elimination vs LAPACK: rounding (measured <= 7e-15);
-            # 1e-10 as in tests/test_sonine_api.py (high-order elements cancel to ~1e-12)
+            # 1e-10 as in tests/granvisc/test_sonine_api.py (high-order elements cancel to ~1e-12)
             np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-10, equal_nan=True)

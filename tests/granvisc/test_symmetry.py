@@ -38,7 +38,7 @@ def _assert_permuted(r, rp, order, rel):
     a=st.lists(st.floats(0.3, 1.0), min_size=3, max_size=3),
     thermostat=st.sampled_from(["driven", "free"]),
 )
-def test_exchange_1_2(m, d, x1, phi, a, thermostat):
+def test_exchanging_species_1_and_2_permutes_every_output(m, d, x1, phi, a, thermostat):
     """Every output is symmetric under 1 <-> 2 (reference pair of the units following the species)."""
     mix = gv.Mixture(masses=m, diameters=d, fractions=[x1, 1 - x1], phi=phi, alpha_ij=_alpha_matrix(a, 2))
     r = gv.shear_viscosity(mix, thermostat=thermostat, on_failure="nan")
@@ -58,7 +58,7 @@ def test_exchange_1_2(m, d, x1, phi, a, thermostat):
     phi=st.floats(0.0, 0.4),
     a=st.lists(st.floats(0.5, 1.0), min_size=6, max_size=6),
 )
-def test_permutations_of_three_species(m, d, x, phi, a):
+def test_permuting_three_species_permutes_every_output(m, d, x, phi, a):
     x = list(np.array(x) / np.sum(x))
     mix = gv.Mixture(masses=m, diameters=d, fractions=x, phi=phi, alpha_ij=_alpha_matrix(a, 3))
     r = gv.shear_viscosity(mix, on_failure="nan")

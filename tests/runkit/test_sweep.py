@@ -66,7 +66,7 @@ def test_keys_and_seeds_are_pure_functions_of_the_parameters():
         derive_seed(-1, a)
 
 
-def test_spec_values_and_errors(tmp_path):
+def test_param_and_spec_values_parse_and_bad_ones_are_named(tmp_path):
     assert parse_param("alpha=0.5:1:3")[1].tolist() == [0.5, 0.75, 1.0]
     assert parse_param("phi=0,0.2")[1].tolist() == [0.0, 0.2]
     for bad, needle in [("alpha", "expected NAME="), ("beta=1", "must be one of"), ("phi=0:1:x", "bad values for phi"),
@@ -120,7 +120,7 @@ def test_theory_sweep_process_pool_equals_inline(tmp_path):
         assert np.array_equal(pooled[k], inline[k], equal_nan=True), k
 
 
-def test_theory_sweep_per_species_form_and_bad_parameters():
+def test_theory_sweep_per_species_columns_and_bad_parameters_are_refused():
     t, _ = theory_sweep(dict(masses=[4, 1, 2], diameters=[1, 1, 1.5], fractions=[0.2, 0.5, 0.3], phi=0.3, alpha=0.8),
                         {"alpha": [0.7, 0.9]}, workers=1)
     assert t["masses_3"].tolist() == [2.0, 2.0] and "gamma_3" in t and t["alpha"].tolist() == [0.7, 0.9]
@@ -132,7 +132,7 @@ def test_theory_sweep_per_species_form_and_bad_parameters():
         theory_sweep(BASE, {"alpha": [0.5]}, chunk=0)
 
 
-def test_granvisc_sweep_cli_with_a_spec_file_and_flags(tmp_path, capsys):
+def test_granvisc_sweep_cli_spec_file_and_flags_give_the_api_values(tmp_path, capsys):
     spec = tmp_path / "grid.toml"
     spec.write_text(
         'out = "grid.csv"\n[mixture]\nmass_ratio = 2.0\nx1 = 0.3\n[grid]\nalpha = [0.7, 0.9]\nphi = [0.1, 0.2, 0.3]\n'
@@ -223,7 +223,7 @@ def test_a_2_worker_dask_cluster_gives_the_local_results(dask_cluster, tmp_path)
 
 @pytest.mark.esmc
 @pytest.mark.numba
-def test_esmc_sweep_cli_dask_local_and_spec(tmp_path):
+def test_esmc_sweep_cli_dask_and_local_give_the_same_table(tmp_path):
     pytest.importorskip("dask.distributed")
     spec = tmp_path / "s.toml"
     spec.write_text(
