@@ -284,7 +284,7 @@ def _is_local(url: str, base: str) -> bool:
 
 # ---------------------------------------------------------------------------- tests
 def test_chapters_are_built():
-    """The toc's seven chapters (issue 4) are pages of the build."""
+    """The toc's seven chapters are pages of the build."""
     _require_build()
     missing = [c for c in CHAPTERS if not (HTML / c).is_file()]
     assert not missing, f"chapters missing from the build: {missing}"

@@ -104,7 +104,8 @@ def _fast_args(b_i, b_j, mu_ji, alpha):
 
 @pytest.mark.parametrize("k", range(len(POINTS)))
 def test_kernel_functions_equal_the_cubature(k):
-    """granvisc._generated.fast (what the kernel runs): the combined pair and self functions."""
+    """(35), (C6)-(C8), (36), (50): granvisc._generated.fast (what the kernel runs): the combined pair
+    and self functions."""
     pt = POINTS[k]
     cub = C.pair_functions(*pt)
     args = _fast_args(*pt)

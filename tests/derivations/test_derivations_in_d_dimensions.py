@@ -1,4 +1,4 @@
-"""The derivations in d dimensions (issue 12, part 1) and the generated hard-disk (d = 2) modules.
+"""The derivations in d dimensions and the generated hard-disk (d = 2) modules.
 
 * the d-dimensional building blocks of :mod:`derivations.dimension` against numerical
   quadrature at d = 2, 3, 4, and their d = 3 values against the 3-d engine;

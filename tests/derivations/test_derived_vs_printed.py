@@ -33,7 +33,7 @@ def per_frequency(core, i, j, power=2):
 
 @pytest.mark.parametrize("i,j", PAIRS)
 def test_maxwellian_cooling_rate_equals_the_notes_form(i, j):
-    """zeta_i pair term at c = 0 equals the Maxwellian form of the notes (GD 1999; not printed in the seed)."""
+    """(35): zeta_i pair term at c = 0 equals the Maxwellian form of the notes (GD 1999; not printed in the seed)."""
     z = for_pair(linear(H.cooling_rate_pair()), i, j).subs({c1: 0, c2: 0})
     assert same(N[j] * sigma(i, j) ** 2 * CHI[(i, j)] * z, Pr.zeta_maxwell(i, j))
 
@@ -46,32 +46,38 @@ def test_eq43_fourth_moment_fixes_the_cumulant_normalisation():
 
 @pytest.mark.parametrize("i,j", PAIRS)
 def test_C6_lambda_equals_the_printed_form(i, j):
+    """(C6): the derived Lambda~_ij pair term equals the printed form."""
     lam = for_pair(linear(V.lambda_pair()), i, j)
     assert same(N[j] * sigma(i, j) ** 3 * CHI[(i, j)] * lam / T[i], Pr.C6_lambda(i, j))
 
 
 def test_C6_has_no_cumulants():
+    """(C6): the derived Lambda~_ij has no c_i, c_j terms (the second moments of (43) are Maxwellian)."""
     _, di, dj = V.lambda_pair()
     assert di == 0 and dj == 0
 
 
 @pytest.mark.parametrize("i", [1, 2])
 def test_C7_self_collision_tau_equals_the_printed_form(i):
+    """(C7): the self-collision term of tau_ii (both slots, j = i) equals the printed form."""
     self_part = per_frequency(linear(V.tau_first_slot_pair()) + linear(V.tau_second_slot_pair()), i, i)
     assert same(self_part, Pr.C7_tau_self(i))
 
 
 @pytest.mark.parametrize("i,j", [(1, 2), (2, 1)])
 def test_C7_cross_collision_tau_equals_the_printed_form(i, j):
+    """(C7): the cross-collision term of tau_ii (first slot, j != i) equals the printed form."""
     assert same(per_frequency(linear(V.tau_first_slot_pair()), i, j), Pr.C7_tau_cross(i, j))
 
 
 @pytest.mark.parametrize("i,j", [(1, 2), (2, 1)])
 def test_C8_tau_equals_the_printed_form(i, j):
+    """(C8): the derived tau_ij (second slot, i != j) equals the printed form."""
     assert same(per_frequency(linear(V.tau_second_slot_pair()), i, j), Pr.C8_tau(i, j))
 
 
 def test_C14_C16_contact_averages_equal_the_printed_forms():
+    """(C14)-(C16): the derived A_ij = int f_i f_j g equals the printed A_12, A_21 and A_ii."""
     A = linear(V.contact_average_pair())
     assert same(N[1] * N[2] * for_pair(A, 1, 2), Pr.C14_A(1, 2))
     assert same(N[1] * N[2] * for_pair(A, 2, 1), Pr.C14_A(2, 1))
@@ -80,6 +86,7 @@ def test_C14_C16_contact_averages_equal_the_printed_forms():
 
 
 def test_eq36_pressure_equals_the_printed_form():
+    """(36): the pressure from the derived collisional transfer equals the printed form."""
     pc = linear(V.pressure_pair())
     p = N[1] * T[1] + N[2] * T[2] + sum(
         M[i] * M[j] / (M[i] + M[j]) * (1 + ALPHA[(i, j)]) * CHI[(i, j)] * sigma(i, j) ** 3 * N[i] * N[j] * for_pair(pc, i, j)
@@ -90,6 +97,7 @@ def test_eq36_pressure_equals_the_printed_form():
 
 
 def test_eq50_collisional_viscosity_equals_the_printed_form():
+    """(50): the derived collisional viscosity eta^c equals the printed form."""
     ec = V.collisional_viscosity_pair()
     e1, e2 = sp.symbols("eta1 eta2")
     E = {1: e1, 2: e2}
@@ -111,6 +119,7 @@ def _elastic(expr):
 
 @pytest.mark.parametrize("i,j", [(1, 1), (1, 2), (2, 1), (2, 2)])
 def test_eq53_elastic_tau_equals_the_printed_form(i, j):
+    """(53): the derived tau_ij at alpha = 1, c = 0, T_i = T equals the printed elastic form."""
     ta, tb = linear(V.tau_first_slot_pair()), linear(V.tau_second_slot_pair())
     if i == j:
         k = 3 - i
@@ -123,12 +132,14 @@ def test_eq53_elastic_tau_equals_the_printed_form(i, j):
 
 @pytest.mark.parametrize("i,j", PAIRS)
 def test_eq54_elastic_lambda_equals_the_printed_form(i, j):
+    """(54): the derived Lambda~_ij at alpha = 1, T_i = T equals the printed elastic form."""
     d, Tg = _elastic(N[j] * sigma(i, j) ** 3 * CHI[(i, j)] * for_pair(linear(V.lambda_pair()), i, j) / T[i])
     assert same(d, Pr.eq54_lambda_elastic(i, j, Tg))
 
 
 # ------------------------------------------------------------------- one species
 def test_eq56_cumulant_equals_the_printed_form():
+    """(56): the derived one-species cumulant c(alpha) equals the printed form."""
     assert same(Mo.cumulant(), Pr.eq56_c(alpha))
 
 
@@ -146,6 +157,7 @@ def test_eq55_cooling_rate_has_chi():
 
 
 def test_eq57_to_59_viscosity_equals_the_printed_forms():
+    """(57)-(59), (36): the derived one-species eta*, eta_k* and p* equal the printed forms."""
     n, s = sp.symbols("n s", positive=True)
     nu = sp.sqrt(sp.pi) * n * s**2 * 2
     eta, eta_k, _, p = Mo.reduced_viscosity()
@@ -158,7 +170,7 @@ def test_eq57_to_59_viscosity_equals_the_printed_forms():
 
 
 def test_monodisperse_forms_are_independent_of_units():
-    """The one-species closed forms do not depend on the choice b = 1/2 (T = m = 1) used to write them."""
+    """(55)-(56): The one-species closed forms do not depend on the choice b = 1/2 (T = m = 1) used to write them."""
     b = sp.Symbol("b", positive=True)
     eq = Mo._same_species(H.cumulant_equation_pair())
     c_free_b = sp.solve(sp.expand(eq), Mo.c)[0]
@@ -175,6 +187,8 @@ def test_monodisperse_forms_are_independent_of_units():
 # unequal masses, temperatures, sizes, cumulants and alpha_11 != alpha_12 != alpha_22.
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_printed_C6_to_C8_equal_the_cubature(seed):
+    """(C6)-(C8): the printed Lambda~_ij and tau_ij equal a cubature of their defining integrals
+    (47)-(49) at random points."""
     import numpy as np
 
     import _cubature as Cu

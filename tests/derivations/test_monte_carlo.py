@@ -37,6 +37,8 @@ _ids = [f"d{d}-{k}" for d, k in CASES]
 
 @pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
 def test_cooling_and_fourth_moment_terms_equal_the_monte_carlo(d, k):
+    """(35): the zeta_i pair term and the fourth-moment (cumulant equation) term against a Monte Carlo
+    of their collision integrals."""
     b_i, b_j, mu_ji, alpha = PARAMS[k]
     P = PAIRS[d]
 
@@ -60,6 +62,7 @@ def test_cooling_and_fourth_moment_terms_equal_the_monte_carlo(d, k):
 
 @pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
 def test_tau_and_lambda_equal_the_monte_carlo(d, k):
+    """(47)-(49), (C6)-(C8): the tau_ij slots and Lambda~_ij against a Monte Carlo of their collision integrals."""
     b_i, b_j, mu_ji, alpha = PARAMS[k]
     P = PAIRS[d]
 
@@ -82,6 +85,8 @@ def test_tau_and_lambda_equal_the_monte_carlo(d, k):
 
 @pytest.mark.parametrize(("d", "k"), CASES, ids=_ids)
 def test_collisional_transfer_terms_equal_the_monte_carlo(d, k):
+    """(22), (36), (50): the pressure and collisional-viscosity pair terms against a Monte Carlo of the
+    transfer integral."""
     b_i, b_j, mu_ji, alpha = PARAMS[k]
     P = PAIRS[d]
 

@@ -1,8 +1,10 @@
-"""Regression tests of the esmc half of the reliability review (items 3, 10, 11, 12, 14 and the smaller ones).
+"""Failure modes of the esmc side: outputs and checkpoints that are not overwritten, locks, damaged
+checkpoints, unwritable outputs, signals, time steps and threads out of range, strict bools.
 
-Each test names the defect it pins.  Runs are tiny (200 particles, 2 replicas, a few
-collision times: well under a second of simulation); anything that could crash the
-interpreter (a crafted checkpoint that reaches the kernels) runs in a subprocess.
+One regression test per defect of the esmc half of the reliability review (its items 3, 10, 11, 12, 14
+and the smaller ones head the sections below); each test's name says the behaviour it pins down.
+Runs are tiny (200 particles, 2 replicas, a few collision times: well under a second of simulation);
+anything that could crash the interpreter (a crafted checkpoint that reaches the kernels) runs in a subprocess.
 """
 
 from __future__ import annotations

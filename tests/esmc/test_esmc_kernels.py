@@ -96,6 +96,8 @@ def _peculiar(state, r):
 
 
 def test_moment_contractions_match_direct_sums():
+    """(69): the species' second moments sum V_a V_b (and sum V^2, V^4) from the kept sums equal direct
+    sums over the particles."""
     rng = np.random.default_rng(0)
     U = rng.normal(size=(500, 3)) * [1.0, 2.0, 0.5]
     off = np.array([0, 200, 500])
@@ -132,6 +134,7 @@ def test_incremental_sums_track_the_particles_and_momentum_is_conserved():
 
 
 def test_elastic_unsheared_collisions_conserve_energy_exactly():
+    """(67)-(68): elastic collisions without shear conserve the kinetic energy exactly."""
     mix = granvisc.Mixture(mass_ratio=4.0, phi=0.25, alpha=1.0)
     system, cfg, state, layout = _setup(mix, shear=0.0)
     m = np.repeat(system.masses, system.counts)

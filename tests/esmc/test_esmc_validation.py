@@ -130,12 +130,14 @@ def _equilibrium(kw, particles, replicas, duration):
 
 @pytest.mark.parametrize("kw", EQUILIBRIUM)
 def test_equilibrium_pressure_is_eq_36_to_0_3_percent_of_its_collisional_part(kw):
+    """(36), (69)-(70): the simulated P^k + P^c at a = 0, alpha = 1 equals (36)."""
     _equilibrium(kw, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("kw", EQUILIBRIUM + [dict(masses=[1.0], phi=0.45), dict(mass_ratio=10.0, x1=0.7, phi=0.3)])
 def test_equilibrium_pressure_is_eq_36_slow(kw):
+    """(36), (69)-(70): the simulated P^k + P^c at a = 0, alpha = 1 equals (36) (more mixtures, longer runs)."""
     _equilibrium(kw, particles=10000, replicas=8, duration=40.0)
 
 
@@ -183,12 +185,14 @@ def _dense_elastic(phi, particles, replicas, duration, shear):
 
 
 def test_dense_elastic_viscosity_is_the_enskog_value():
+    """(57)-(59) at alpha = 1: the simulated dense elastic eta* is Enskog's (within the higher-Sonine margin)."""
     _dense_elastic(0.2, particles=4000, replicas=8, duration=50.0, shear=0.1)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("phi", [0.2, 0.4])
 def test_dense_elastic_viscosity_is_the_enskog_value_slow(phi):
+    """(57)-(59) at alpha = 1: the simulated dense elastic eta* is Enskog's (longer runs)."""
     _dense_elastic(phi, particles=10000, replicas=10, duration=150.0, shear=0.06 if phi == 0.4 else 0.1)
 
 
@@ -211,12 +215,14 @@ def _homogeneous_one(alpha, phi, particles, replicas, duration):
 
 
 def test_driven_homogeneous_state_one_species_is_eqs_55_56_36():
+    """(55), (56), (36): c, zeta* and p* of the simulated driven homogeneous state of one species."""
     _homogeneous_one(0.8, 0.2, particles=4000, replicas=4, duration=20.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("alpha,phi", [(0.9, 0.1), (0.8, 0.2), (0.6, 0.0), (0.6, 0.4)])
 def test_driven_homogeneous_state_one_species_is_eqs_55_56_36_slow(alpha, phi):
+    """(55), (56), (36): c, zeta* and p* of the simulated driven homogeneous state of one species (longer runs)."""
     _homogeneous_one(alpha, phi, particles=10000, replicas=8, duration=60.0)
 
 
@@ -250,12 +256,14 @@ HOMOGENEOUS = [
 
 @pytest.mark.parametrize("kw", HOMOGENEOUS[:1])
 def test_driven_homogeneous_state_binary_is_the_theorys(kw):
+    """(35), (43): c_i, gamma_i and zeta* of the simulated driven binary state against granvisc's."""
     _homogeneous_binary(kw, particles=10000, replicas=8, duration=30.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("kw", HOMOGENEOUS + [dict(mass_ratio=10.0, x1=0.5, phi=0.2, alpha=0.7)])
 def test_driven_homogeneous_state_binary_is_the_theorys_slow(kw):
+    """(35), (43): c_i, gamma_i and zeta* of the simulated driven binary state against granvisc's (longer runs)."""
     _homogeneous_binary(kw, particles=10000, replicas=8, duration=60.0)
 
 
@@ -284,12 +292,14 @@ def _fig3(phi, alpha, particles, replicas, duration):
 
 @pytest.mark.parametrize("phi,alpha", FIG3[:2])
 def test_fig3_one_species_viscosity_is_eqs_57_to_59(phi, alpha):
+    """(57)-(59): the simulated one-species eta* of Fig. 3 against the first Sonine theory."""
     _fig3(phi, alpha, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("phi,alpha", FIG3)
 def test_fig3_one_species_viscosity_is_eqs_57_to_59_slow(phi, alpha):
+    """(57)-(59): the simulated one-species eta* of Fig. 3 against the first Sonine theory (more points)."""
     _fig3(phi, alpha, particles=10000, replicas=10, duration=150.0)
 
 
@@ -317,23 +327,27 @@ def _binary_vs_theory(kw, alpha, particles, replicas, duration):
 
 @pytest.mark.parametrize("phi,alpha", FIG5[1:2])
 def test_fig5_binary_viscosity_vs_density_is_the_theorys(phi, alpha):
+    """(46), (50): the simulated binary eta* of Fig. 5 against granvisc's first Sonine value."""
     _binary_vs_theory(dict(mass_ratio=4.0, phi=phi), alpha, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.parametrize("mass_ratio,alpha", FIG6[:1])
 def test_fig6_binary_viscosity_vs_mass_ratio_is_the_theorys(mass_ratio, alpha):
+    """(46), (50): the simulated binary eta* of Fig. 6 against granvisc's first Sonine value."""
     _binary_vs_theory(dict(mass_ratio=mass_ratio, phi=0.2), alpha, particles=4000, replicas=8, duration=40.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("phi,alpha", FIG5)
 def test_fig5_binary_viscosity_vs_density_is_the_theorys_slow(phi, alpha):
+    """(46), (50): the simulated binary eta* of Fig. 5 against granvisc's first Sonine value (more points)."""
     _binary_vs_theory(dict(mass_ratio=4.0, phi=phi), alpha, particles=10000, replicas=10, duration=150.0)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("mass_ratio,alpha", FIG6 + [(1.0, 0.7), (6.0, 0.9)])
 def test_fig6_binary_viscosity_vs_mass_ratio_is_the_theorys_slow(mass_ratio, alpha):
+    """(46), (50): the simulated binary eta* of Fig. 6 against granvisc's first Sonine value (more points)."""
     _binary_vs_theory(dict(mass_ratio=mass_ratio, phi=0.2), alpha, particles=10000, replicas=10, duration=150.0)
 
 
@@ -496,7 +510,7 @@ def test_energy_loss_per_collision_is_1_minus_alpha_squared(alpha):
 
 
 def test_plateau_estimator_is_the_window_mean_of_minus_pxy_over_a_star():
-    """The estimator stage: eta* (and its parts) reported by a run equal the mean over replicas of the
+    """(64): The estimator stage: eta* (and its parts) reported by a run equal the mean over replicas of the
     time average over the window of -P*_xy/a*, recomputed here from the raw per-bin series
     (kinetic and collisional P*_xy, a*), bins starting after the burn-in.  Rounding only: 1e-12."""
     mix = granvisc.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.8)
@@ -546,7 +560,7 @@ def test_extrapolate_fit_recovers_a_known_intercept():
 
 
 def test_extrapolate_estimator_reports_the_intercept_of_its_replicas():
-    """A run with estimator='extrapolate' reports the intercept eta0 of the weighted line through its
+    """(64): A run with estimator='extrapolate' reports the intercept eta0 of the weighted line through its
     own per-shear-group (mean a*^2, mean eta*), not eta0 + k or a plateau value (rounding: 1e-10)."""
     mix = granvisc.Mixture(masses=[1.0], phi=0.1, alpha=0.9)
     r = _sim(mix, particles=1000, replicas=6, shear=[0.05, 0.15], duration=12.0, burn_in=2.0, estimator="extrapolate")

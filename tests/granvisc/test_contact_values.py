@@ -21,6 +21,7 @@ REL = 1e-13
 
 @given(s=st.integers(2, 5), data=st.data())
 def test_chi_is_eq_51_for_mixtures(s, data):
+    """(51): the library's chi_ij equals the independent transcription of (51) for random mixtures."""
     d = data.draw(st.lists(st.floats(-1, 1).map(lambda e: 10**e), min_size=s, max_size=s))
     x = np.array(data.draw(st.lists(st.floats(0.01, 1), min_size=s, max_size=s)))
     x = x / x.sum()
@@ -30,7 +31,7 @@ def test_chi_is_eq_51_for_mixtures(s, data):
 
 
 def test_chi_binary_worked_value():
-    """A hand-checkable binary value: sigma = (2, 1), x = (1/2, 1/2), phi = 0.3.
+    """(51): A hand-checkable binary value: sigma = (2, 1), x = (1/2, 1/2), phi = 0.3.
 
     n = 0.3 / ((pi/6)(8 + 1)/2), beta = (pi/6) n (4 + 1)/2 = 0.3 * 2.5/4.5 = 1/6; sigma_12 = 3/2,
     sigma_1 sigma_2 / sigma_12 = 4/3, so chi_12 = 1/0.7 + 1.5 beta q/0.7^2 + 0.5 (beta q)^2/0.7^3 with q = 4/3.
@@ -48,6 +49,7 @@ def test_chi_binary_worked_value():
 
 @pytest.mark.parametrize("phi", [0.0, 0.1, 0.3, 0.5])
 def test_chi_one_species_is_carnahan_starling(phi):
+    """(51): for one species chi is Carnahan-Starling's (1 - phi/2)/(1 - phi)^3."""
     mix = gv.Mixture(masses=[1.0], diameters=[1.3], phi=phi, alpha=0.9)
     assert float(mix.chi.reshape(-1)[0]) == pytest.approx(cs_chi(phi), rel=REL)
     np.testing.assert_allclose(chi_51(phi, [1.0], [1.3]), cs_chi(phi), rtol=REL)

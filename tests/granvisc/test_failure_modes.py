@@ -1,6 +1,9 @@
-"""Regressions of the reliability review, granvisc side (items 1-14 and the smaller ones).
+"""Failure modes of the granvisc side: results folders and atomic writes, engine agreement on far-out
+points, strict bools, states and mixtures that cannot be mixed up or changed, damaged result blocks,
+unwritable outputs, signals, limits and the engine choice.
 
-Each test names the item it pins down.  Expected values come from independent sources
+One regression test per defect of the reliability review (its items 1-14 and the smaller ones head
+the sections below); each test's name says the behaviour it pins down.  Expected values come from independent sources
 (another API path, the 50-digit reference, the definition of a file mode), never from
 a number printed by the code under test.
 """

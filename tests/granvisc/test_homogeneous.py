@@ -42,6 +42,7 @@ def _partial_rates_and_residuals(mix, r):
     cumulants=st.booleans(),
 )
 def test_cooling_rates_are_equal_at_the_solution(mr, sr, x1, phi, alpha, cumulants):
+    """(35): at the homogeneous state every species cools at the same rate, zeta_1 = zeta_2."""
     mix = gv.Mixture(mass_ratio=mr, size_ratio=sr, x1=x1, phi=phi, alpha=alpha)
     r = gv.homogeneous_state(mix, cumulants=cumulants, on_failure="nan")
     if r.status & gv.status.FATAL:
@@ -60,6 +61,7 @@ def test_cooling_rates_are_equal_at_the_solution(mr, sr, x1, phi, alpha, cumulan
     alpha=st.floats(0.3, 1),
 )
 def test_many_species_cooling_rates_are_equal(m, phi, alpha):
+    """(35): with three and more species every zeta_i is the same at the homogeneous state."""
     s = len(m)
     mix = gv.Mixture(masses=m, diameters=list(np.linspace(1, 1.5, s)), phi=phi, alpha=alpha)
     r = gv.homogeneous_state(mix, on_failure="nan")
@@ -97,7 +99,7 @@ IND = 1e-10
 
 @pytest.mark.parametrize("cumulants", [False, True])
 def test_reference_point_against_an_independent_solver(cumulants):
-    """Fig. 5's mixture at alpha = 0.9 (m1/m2 = 4, equal sizes, x1 = 1/2, phi = 0.2): T1/T2 against the
+    """(35): Fig. 5's mixture at alpha = 0.9 (m1/m2 = 4, equal sizes, x1 = 1/2, phi = 0.2): T1/T2 against the
     cubature route.  The 7-digit values once quoted here "from an independent implementation" that is
     not in the repository, 1.156641 (Maxwellian) and 1.150634 (with cumulants), are what this route
     gives (it reproduces them, so they now have a source)."""
@@ -119,7 +121,7 @@ NONUNIFORM = [
 
 @pytest.mark.parametrize("k", range(len(NONUNIFORM)))
 def test_nonuniform_alpha_homogeneous_state_against_the_cubature(k):
-    """gamma_i, c_i, zeta* with a full alpha_ij matrix (the cross pair uses alpha_12, the self pairs
+    """(35): gamma_i, c_i, zeta* with a full alpha_ij matrix (the cross pair uses alpha_12, the self pairs
     alpha_11, alpha_22) against the independent route."""
     p = NONUNIFORM[k]
     A = np.array(p["a"])

@@ -131,6 +131,7 @@ PARTLY_ELASTIC = [
 
 @pytest.mark.parametrize("k", range(len(PARTLY_ELASTIC)))
 def test_partly_elastic_mixtures_against_the_cubature(k):
+    """(46), (50): eta* of mixtures with some alpha_ij = 1 against the cubature route."""
     p = PARTLY_ELASTIC[k]
     A = np.array(p["a"])
     mix = gv.Mixture(masses=p["m"], diameters=p["d"], fractions=p["x"], phi=p["phi"], alpha_ij=A)
@@ -144,7 +145,8 @@ def test_partly_elastic_mixtures_against_the_cubature(k):
 
 @pytest.mark.parametrize("k", range(3))
 def test_nonuniform_alpha_viscosity_against_the_cubature(k):
-    """eta*, eta_k*, eta_c*, zeta*, p* with alpha_12 != alpha_11 != alpha_22 against the cubature route."""
+    """(46), (50), (36): eta*, eta_k*, eta_c*, zeta*, p* with alpha_12 != alpha_11 != alpha_22 against the
+    cubature route."""
     p = [dict(m=[4.0, 1.0], d=[1.0, 1.0], x=[0.5, 0.5], phi=0.2, a=[[0.9, 0.6], [0.6, 0.75]]),
          dict(m=[0.3, 1.0], d=[2.0, 1.0], x=[0.3, 0.7], phi=0.35, a=[[0.55, 0.95], [0.95, 0.8]]),
          dict(m=[1.0, 5.0], d=[0.7, 1.0], x=[0.6, 0.4], phi=0.15, a=[[0.8, 0.5], [0.5, 0.95]])][k]

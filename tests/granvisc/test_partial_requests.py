@@ -1,4 +1,4 @@
-"""Partial requests give the same numbers as the full calculation (issue 5: compute only what is asked)."""
+"""Partial requests give the same numbers as the full calculation (compute only what is asked)."""
 
 import numpy as np
 import pytest

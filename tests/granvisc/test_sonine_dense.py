@@ -1,4 +1,4 @@
-"""Beyond the first Sonine approximation: dense mixtures (stage 3) and the homogeneous state with a_2..a_K (stage 4).
+"""Beyond the first Sonine approximation: dense mixtures and the homogeneous state with a_2..a_K.
 
 Expected values come from the literature or from independent computations, never from the code
 under test: cubature of the defining integrals (the shift term (C2), the collision moments), the
@@ -251,7 +251,7 @@ def test_inelastic_dense_sequences_converge(thermostat):
     assert np.all(r.ok) and np.all(r.eta_collisional > 0)
 
 
-# ================================================================== stage 4: homogeneous state with a_2..a_K
+# ================================================================== homogeneous state with a_2..a_K
 def _wmat(mix):
     m, x, d, chi, alpha, phi = GS._flat(mix)
     sig = 0.5 * (d[:, :, None] + d[:, None, :])

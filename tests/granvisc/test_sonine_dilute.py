@@ -1,4 +1,4 @@
-"""Beyond the first Sonine approximation: matrix elements (stage 1) and the dilute solver (stage 2).
+"""Beyond the first Sonine approximation: matrix elements and the dilute solver.
 
 Expected values come from the literature or from independent computations, never from
 the code under test: the first-Sonine tau terms of the existing engine (C7)-(C8), the
@@ -238,7 +238,7 @@ def test_generated_equals_the_derivation_at_a_rational_point():  # ~20 s (SymPy 
                 assert abs(f[k] - float(exact)) < 1e-8 * abs(float(exact))  # as test_float_elements_agree_with_50_digits
 
 
-# ================================================================== stage 2: the dilute solver
+# ================================================================== the dilute solver
 import granvisc as gv  # noqa: E402
 from granvisc import sonine as GS  # noqa: E402
 

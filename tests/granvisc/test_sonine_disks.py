@@ -1,4 +1,4 @@
-"""The Sonine-order solver for hard disks (d = 2, issue 12): granvisc.sonine with ``dimension=2``.
+"""The Sonine-order solver for hard disks (d = 2): granvisc.sonine with ``dimension=2``.
 
 Reference values come from independent routes: the exact elastic Sonine results of the
 Chapman-Enskog theory of disks (second approximation 1 + 1/50 of the first; Gass, J. Chem. Phys.
