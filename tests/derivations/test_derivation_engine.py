@@ -87,7 +87,7 @@ def _ring_to_expr(P):
     return e.subs({gs.Bi: 1 / (b1 + b2), gs.PI: sp.pi}), (y1, y2, y3), (g1, g2, g3), gabs
 
 
-def test_C5_angular_integral():
+def test_C5_angular_integral_equals_the_printed_form():
     """(C5): int dsigma Theta (sigma.g) sigma_y (V1x''V1y'' - V1xV1y), as printed."""
     ang = collision.angular_part(collision.SG * gs.sy * collision.dpsi_xy())
     derived, y, g, gabs = _ring_to_expr(ang)

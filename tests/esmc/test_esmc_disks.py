@@ -389,7 +389,7 @@ def _dilute_elastic(particles, replicas, duration):
     return r
 
 
-def test_dilute_elastic_disks_viscosity_smoke_check():
+def test_dilute_elastic_disks_viscosity_is_gass_within_4_stderr():
     """A smoke check: 4 stderr is ~10 % here (measured 0.995 +- 0.024), which cannot tell 1 from 1.022 (the
     slow version can), but does catch a wrong unit (the 3-d nu, 5/8, a factor 2 in the rate)."""
     _dilute_elastic(particles=4000, replicas=16, duration=40.0)

@@ -57,7 +57,7 @@ def test_dilute_elastic_disks_eta_is_one():
 
 @pytest.mark.parametrize("cumulants", [False, True])
 @pytest.mark.parametrize("thermostat", ["free", "driven"])
-def test_dilute_one_species_literature_forms(cumulants, thermostat):
+def test_dilute_one_species_are_the_literature_forms(cumulants, thermostat):
     """eta*(alpha), zeta*(alpha), c(alpha) of dilute disks: eta* = 1/(nu_eta* - (1 + kappa) zeta*/2) ((58) in d = 2)."""
     mix = one_species(phi=0.0, alpha=ALPHAS)
     r = gv.shear_viscosity(mix, thermostat=thermostat, cumulants=cumulants)
@@ -71,7 +71,7 @@ def test_dilute_one_species_literature_forms(cumulants, thermostat):
     np.testing.assert_allclose(r.c[..., 0], 2 * a2, rtol=1e-13, atol=1e-16)
 
 
-def test_dense_elastic_disks_gass():
+def test_dense_elastic_disks_are_gass():
     """Enskog's dense elastic disks: eta/eta_0 = 1/chi + 2 phi + (1 + 8/pi) chi phi^2 (Gass 1971)."""
     phi = PHIS
     chi = henderson(phi)

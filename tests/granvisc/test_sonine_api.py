@@ -242,7 +242,7 @@ def test_cli_sonine_auto_json_is_the_api_result(capsys):
     assert d["truncation_error"] <= 1e-4
 
 
-def test_cli_sonine_text_and_options(capsys):
+def test_cli_text_output_states_the_sonine_order_and_options(capsys):
     assert cli.main(["--sonine", "3", "--cumulants", "3"]) == 0
     out = capsys.readouterr().out
     assert "sonine     N = 3; truncation error estimate" in out and "a_2..a_3" in out
@@ -268,7 +268,7 @@ def test_cli_sonine_not_a_number_is_an_argparse_error(capsys):
 
 
 # ------------------------------------------------------------------ sweeps
-def test_sweep_columns_order_and_truncation_error():
+def test_sweep_columns_order_and_truncation_error_are_the_api_values():
     base = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2)
     t = theory_grid(base, {"alpha": [0.5, 0.9, 1.0]}, sonine="auto", rtol=1e-3)
     mix = gv.Mixture(**base, alpha=np.array([0.5, 0.9, 1.0]))
@@ -280,7 +280,7 @@ def test_sweep_columns_order_and_truncation_error():
     assert np.all(d["sonine"] == 1) and np.all(np.isnan(d["truncation_error"]))  # N = 1: not estimated
 
 
-def test_cli_sweep_spec_sonine(tmp_path, capsys):
+def test_cli_sweep_spec_sonine_auto_converges_and_a_bad_value_is_named(tmp_path, capsys):
     import csv
 
     spec = tmp_path / "s.toml"
