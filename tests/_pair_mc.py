@@ -1,4 +1,4 @@
-"""Monte Carlo of the pair collision integrals in d = 2 or 3 dimensions (shared by test_quadrature, test_derivations_d).
+"""Monte Carlo of the pair collision integrals in d = 2 or 3 dimensions (shared by test_monte_carlo, test_derivations_in_d_dimensions).
 
 Samples the two Maxwellians of a pair (widths b_i, b_j: <V_a^2> = 1/(2b) per component), the
 direction sigma-hat uniform on the unit sphere (d = 3) or circle (d = 2), and applies the collision
