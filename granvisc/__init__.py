@@ -14,7 +14,8 @@ for any number of species; beyond it with ``sonine=N`` (N <= 6) or ``sonine="aut
 from . import contact, status
 from .mixture import GranviscWarning, Mixture
 from .status import NoPhysicalSolution
-from .viscosity import Result, homogeneous_state, kinetic_viscosity, shear_viscosity
+from .result import Result
+from .viscosity import homogeneous_state, kinetic_viscosity, shear_viscosity
 
 __version__ = "0.1.0"
 

@@ -19,6 +19,7 @@ import numpy as np
 from . import status as _st
 from ._generated import sonine_enskog as _E
 from .mixture import Mixture, unit_ball_volume
+from .request import parse_cumulants
 from .viscosity import Result, _check_state_mixture, homogeneous_state
 
 #: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
@@ -109,21 +110,9 @@ def _density(x, d, phi, dim=3):
 
 
 def _order_of(cumulants):
-    """``cumulants`` as the largest Sonine coefficient K kept in f^(0).
-
-    False/0 -> 0 (Maxwellian), True/1 -> 2 (a_2 only, the library's state; 0/1 as
-    :func:`granvisc.validate.strict_bool` reads them), an integer K in [2, KMAX] -> a_2..a_K.
-    """
-    if isinstance(cumulants, (bool, np.bool_)):
-        return 2 if cumulants else 0
-    if isinstance(cumulants, (int, np.integer)):
-        k = int(cumulants)
-        if k in (0, 1):
-            return 2 * k
-        if 2 <= k <= KMAX:
-            return k
-    raise ValueError(f"cumulants must be False, True (a_2 only) or an integer K in [2, {KMAX}] (a_2..a_K); "
-                     f"got {cumulants!r}")
+    """``cumulants`` as the largest Sonine coefficient K kept in f^(0): :func:`granvisc.request.parse_cumulants`
+    (False/0 -> 0, True/1 -> 2, an integer K in [2, KMAX] -> K)."""
+    return parse_cumulants(cumulants)
 
 
 # ------------------------------------------------------------------ stage 4: homogeneous state with a_2..a_K

@@ -12,6 +12,7 @@ with esmc (``esmc.defaults``).
 from __future__ import annotations
 
 __all__ = ["FIG5_MIXTURE", "MASS_RATIO", "SIZE_RATIO", "X1", "SHORTHAND", "THERMOSTAT", "CUMULANTS", "SONINE",
+           "SONINE_RTOL", "ENGINE", "ON_FAILURE",
            "CHUNK", "SWEEP_OUT", "RESULTS_SUFFIX"]
 
 #: Fig. 5's mixture (m1/m2 = 4, sigma1/sigma2 = 1, x1 = 1/2), on its alpha = 0.9 curve at phi = 0.2:
@@ -31,6 +32,13 @@ SHORTHAND = dict(mass_ratio=MASS_RATIO, size_ratio=SIZE_RATIO, x1=X1)
 THERMOSTAT = "driven"
 CUMULANTS = True
 SONINE = 1
+#: Relative tolerance of ``sonine="auto"`` (|eta_N - eta_(N-1)| / |eta_N| at the order chosen): 1e-4, well
+#: below the few-percent gap between theory and simulation the library is compared with.
+SONINE_RTOL = 1e-4
+#: The engine of the calculation: "auto" chooses plain Python or Numba by cost (granvisc._engine).
+ENGINE = "auto"
+#: Where the theory has no physical solution: raise granvisc.NoPhysicalSolution (not NaN silently).
+ON_FAILURE = "raise"
 
 #: Grid points per theory sweep task: ~0.1 s of Numba work, few enough tasks to keep the overhead small.
 CHUNK = 20000

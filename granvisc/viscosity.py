@@ -15,154 +15,45 @@ calculation is ``granvisc.sonine``'s (imported on first use); ``sonine=1`` with 
 
 from __future__ import annotations
 
-import math
 import numbers
 import os
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _engine
+from . import defaults as _defaults
+from . import request as _request
 from . import fields as _f
 from . import status as _st
 from .defaults import CUMULANTS, SONINE, THERMOSTAT
 from .mixture import Mixture
+from .result import Result
 from .validate import strict_bool
 
 __all__ = ["shear_viscosity", "homogeneous_state", "kinetic_viscosity", "Result", "THERMOSTATS", "SONINE_RTOL",
            "check_sonine"]
 
-#: thermostat name -> kappa = xi^(0)/zeta^(0) in (46)
-THERMOSTATS = {"driven": 1.0, "free": 0.0}
+#: thermostat name -> kappa = xi^(0)/zeta^(0) in (46) (granvisc.request's, the one place)
+THERMOSTATS = _request.THERMOSTATS
 
 _LEVEL = {"homogeneous": 0, "kinetic": 1, "full": 2}
 
-#: default relative tolerance of ``sonine="auto"`` (the one place it is set; granvisc.sonine, the CLI
-#: and the sweeps read it from here)
-SONINE_RTOL = 1e-4
+#: default relative tolerance of ``sonine="auto"`` (set in granvisc.defaults; re-exported here)
+SONINE_RTOL = _defaults.SONINE_RTOL
 
 
 def check_sonine(sonine, rtol=SONINE_RTOL):
     """Validate the Sonine order and the tolerance of ``sonine="auto"``; returns ``(sonine, rtol)``.
 
-    Parameters
-    ----------
-    sonine : int or "auto"
-        An integer in [1, NMAX] (``numpy`` integers too; not a bool, not a float such as 2.0),
-        or the string ``"auto"``.
-    rtol : float
-        A finite real number in (0, 1) (not a bool).
-
-    Raises
-    ------
-    ValueError
-        Naming the parameter and its valid range.
+    The parser is :func:`granvisc.request.parse_sonine` (kept under this name for its callers).
     """
-    from ._generated.sonine import NMAX
-
-    if isinstance(sonine, str):
-        if sonine != "auto":
-            raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
-    elif (isinstance(sonine, (bool, np.bool_)) or not isinstance(sonine, numbers.Integral)
-          or not 1 <= int(sonine) <= NMAX):
-        raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
-    else:
-        sonine = int(sonine)
-    if (isinstance(rtol, (bool, np.bool_)) or not isinstance(rtol, numbers.Real) or not math.isfinite(float(rtol))
-            or not 0.0 < float(rtol) < 1.0):
-        raise ValueError(f"rtol must be a number in (0, 1) (relative tolerance of sonine='auto'); got {rtol!r}")
-    return sonine, float(rtol)
+    return _request.parse_sonine(sonine, rtol)
 
 
 def _cumulant_order(cumulants) -> bool:
     """True for an integer ``cumulants`` >= 2 (a_2..a_K: granvisc.sonine); bools, 0 and 1 are the kernel's."""
     return (isinstance(cumulants, numbers.Integral) and not isinstance(cumulants, (bool, np.bool_))
             and int(cumulants) >= 2)
-
-
-@dataclass
-class Result:
-    """Outputs of a calculation, in the reduced units (60)-(61), shaped like the mixture's batch.
-
-    Attributes
-    ----------
-    eta : ndarray
-        :math:`\\eta^* = \\nu\\eta/(nT)` [-].
-    eta_kinetic : ndarray
-        :math:`\\eta_k^* = \\sum_i\\eta_i^{k*}` [-] (41), (46).
-    eta_kinetic_species : ndarray, shape (..., s)
-        Each species' share :math:`\\eta_i^{k*}` [-].
-    eta_collisional : ndarray
-        :math:`\\eta_c^*` [-] (50).
-    gamma : ndarray, shape (..., s)
-        Temperature ratios :math:`\\gamma_i = T_i/T` [-].
-    c : ndarray, shape (..., s)
-        Fourth cumulants :math:`c_i` of (43) (twice the usual :math:`a_2`) [-].
-    zeta : ndarray
-        Cooling rate :math:`\\zeta^* = \\zeta^{(0)}/\\nu` [-].
-    pressure : ndarray
-        :math:`p^* = p/(nT)` [-] (36).
-    status : ndarray of int
-        Per-point flags (:mod:`granvisc.status`); 0 = physical solution.
-    thermostat : str
-        ``"driven"`` or ``"free"``.
-    cumulants : bool or int
-        As requested: a bool (False: c_i = 0; True: c_i of (43)), or the order K >= 3 of the
-        Sonine coefficients a_{i,2}..a_{i,K} of the homogeneous state.
-    """
-
-    eta: np.ndarray
-    eta_kinetic: np.ndarray
-    eta_kinetic_species: np.ndarray
-    eta_collisional: np.ndarray
-    gamma: np.ndarray
-    c: np.ndarray
-    zeta: np.ndarray
-    pressure: np.ndarray
-    status: np.ndarray
-    thermostat: str = THERMOSTAT
-    cumulants: bool | int = CUMULANTS
-    mixture: Mixture | None = field(default=None, repr=False)
-    #: The Sonine order N of the viscosity at every point (int array): 1 is the first Sonine
-    #: approximation (46); with ``sonine="auto"`` the order chosen per point.  None for
-    #: :func:`homogeneous_state` (no viscosity).
-    sonine: np.ndarray | None = None
-    #: Estimated relative truncation error of eta* [-], :math:`|\eta^*_N-\eta^*_{N-1}|/|\eta^*_N|` at
-    #: the order N used (of eta_k* for :func:`kinetic_viscosity`); NaN where there is no physical
-    #: solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs the N = 2
-    #: solve, so it is computed only on request (``sonine >= 2`` or ``"auto"``).
-    truncation_error: np.ndarray | None = None
-
-    @property
-    def ok(self) -> np.ndarray:
-        """True where the point has a physical solution (no fatal status bit)."""
-        return ~_st.fatal(self.status)
-
-    @property
-    def temperature_ratio(self) -> np.ndarray:
-        """:math:`T_1/T_2` (binary mixtures and more: species 0 over species 1)."""
-        if self.gamma.shape[-1] < 2:
-            return np.ones(self.gamma.shape[:-1])
-        return self.gamma[..., 0] / self.gamma[..., 1]
-
-    def reasons(self) -> np.ndarray:
-        """Human-readable status of every point (object array)."""
-        out = np.empty(np.shape(self.status), dtype=object)
-        for idx in np.ndindex(out.shape):
-            out[idx] = _st.describe(self.status[idx])
-        return out
-
-    def as_dict(self) -> dict:
-        """Plain-Python dictionary of the outputs (lists for arrays), e.g. for JSON."""
-        keys = ("eta", "eta_kinetic", "eta_kinetic_species", "eta_collisional", "gamma", "c", "zeta", "pressure", "status")
-        d = {k: np.asarray(getattr(self, k)).tolist() for k in keys}
-        d["status_text"] = np.asarray(self.reasons()).tolist()
-        d["thermostat"] = self.thermostat
-        d["cumulants"] = self.cumulants if isinstance(self.cumulants, (bool, np.bool_)) else int(self.cumulants)
-        for k in ("sonine", "truncation_error"):
-            v = getattr(self, k)
-            d[k] = None if v is None else np.asarray(v).tolist()
-        return d
 
 
 def _flatten(mix: Mixture):
@@ -182,28 +73,8 @@ def _flatten(mix: Mixture):
 
 
 def _check_state_mixture(state: Result, mix: Mixture) -> None:
-    """Raise ValueError unless ``state`` was computed for a mixture with the same homogeneous state as ``mix``.
-
-    The state (35) depends on the masses, fractions, alpha_ij and the collision
-    frequencies x_j sigma_ij^(d-1) chi_ij (the dimension; diameters, phi and the contact model through chi);
-    not on the thermostat ((30) is the same for both) nor on the reference pair of the units.
-    """
-    other = state.mixture
-    if other is None:
-        raise ValueError("state carries no mixture (build it with homogeneous_state(mixture)); cannot check that "
-                         "it belongs to this mixture")
-    if other is mix:
-        return
-    if other.dimension != mix.dimension:
-        raise ValueError(f"state was computed for dimension {other.dimension}; this mixture has dimension "
-                         f"{mix.dimension}")
-    if other.s != mix.s or other.shape != mix.shape:
-        raise ValueError(f"state was computed for a mixture of shape {other.shape} with {other.s} species; "
-                         f"this mixture has shape {mix.shape} and {mix.s}")
-    for name in ("masses", "fractions", "diameters", "alpha_ij", "phi", "chi"):
-        if not np.array_equal(getattr(other, name), getattr(mix, name)):
-            raise ValueError(f"state was computed for a different mixture ({name} differ); compute it with "
-                             "homogeneous_state(mixture) for this mixture")
+    """Raise ValueError unless ``state`` belongs to ``mix`` (:func:`granvisc.request.check_state_mixture`)."""
+    _request.check_state_mixture(state, mix)
 
 
 def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=None):
