@@ -19,7 +19,7 @@ import numpy as np
 from . import status as _st
 from ._generated import sonine_enskog as _E
 from .mixture import Mixture, unit_ball_volume
-from .request import parse_cumulants
+from .request import make_request, parse_cumulants
 from .viscosity import Result, _check_state_mixture, homogeneous_state
 
 #: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
@@ -298,9 +298,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     ``linear=False`` keeps the products (K = 2, 3; ``_kstate_eval``); K = 2 then differs from the
     library's state (which is linear), so it is solved here as well.
     """
-    if not isinstance(mixture, Mixture):
-        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
-    K = _order_of(K)
+    K = make_request(mixture, cumulants=K, engine=engine, on_failure=on_failure).cumulants
     base = homogeneous_state(mixture, cumulants=K >= 2, engine=engine, on_failure=on_failure)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape

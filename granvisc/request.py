@@ -28,9 +28,9 @@ from ._generated.sonine_enskog import KMAX
 from .mixture import Mixture
 from .validate import FALSE_WORDS, TRUE_WORDS
 
-__all__ = ["Request", "make_request", "parse_thermostat", "parse_cumulants", "parse_sonine", "parse_rtol",
-           "parse_engine", "parse_on_failure", "parse_state", "parse_quantities", "check_state_mixture",
-           "THERMOSTATS", "ENGINES", "ON_FAILURE", "NMAX", "KMAX"]
+__all__ = ["Request", "make_request", "BadParameter", "parse_thermostat", "parse_cumulants", "parse_sonine",
+           "parse_rtol", "parse_engine", "parse_on_failure", "parse_state", "parse_quantities", "parse_mixture",
+           "check_state_mixture", "cumulants_value", "THERMOSTATS", "ENGINES", "ON_FAILURE", "NMAX", "KMAX"]
 
 #: thermostat name -> kappa = xi^(0)/zeta^(0) in (46) (1: Gaussian thermostat, xi = zeta; 0: free cooling)
 THERMOSTATS = {"driven": 1.0, "free": 0.0}
@@ -38,6 +38,18 @@ THERMOSTATS = {"driven": 1.0, "free": 0.0}
 ENGINES = ("auto", "python", "numba")
 #: what happens where the theory has no physical solution: raise NoPhysicalSolution, or NaN and a status bit
 ON_FAILURE = ("raise", "nan")
+
+
+class BadParameter(ValueError):
+    """A ``ValueError`` for one parameter of a request; :attr:`parameter` names it (``"sonine"``, ...).
+
+    The message is the parameter's one message; a command line prefixes the flag or spec entry the
+    value came from (``--sonine: sonine must be ...``) and leaves the message as it is.
+    """
+
+    def __init__(self, parameter: str, message: str):
+        super().__init__(message)
+        self.parameter = parameter
 
 
 def _is_bool(v) -> bool:
@@ -52,13 +64,13 @@ def _is_int(v) -> bool:
 def parse_thermostat(v) -> str:
     """``"driven"`` (Gaussian thermostat, kappa = 1 in (46)) or ``"free"`` (free cooling, kappa = 0)."""
     if not isinstance(v, str) or v not in THERMOSTATS:
-        raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {v!r}")
+        raise BadParameter("thermostat", f"thermostat must be one of {sorted(THERMOSTATS)}; got {v!r}")
     return v
 
 
 def _cumulants_error(v):
-    return ValueError(f"cumulants must be False (c_i = 0), True (a_2 only) or an integer K in [2, {KMAX}] "
-                      f"(a_2..a_K); got {v!r}")
+    return BadParameter("cumulants", "cumulants must be False (c_i = 0), True (a_2 only) or an integer K in "
+                        f"[2, {KMAX}] (a_2..a_K); got {v!r}")
 
 
 def parse_cumulants(v, *, strings: bool = False) -> int:
@@ -96,7 +108,7 @@ def cumulants_value(K: int):
 def parse_rtol(v) -> float:
     """The relative tolerance of ``sonine="auto"``: a finite real number in (0, 1), not a bool."""
     if _is_bool(v) or not isinstance(v, numbers.Real) or not math.isfinite(float(v)) or not 0.0 < float(v) < 1.0:
-        raise ValueError(f"rtol must be a number in (0, 1) (relative tolerance of sonine='auto'); got {v!r}")
+        raise BadParameter("rtol", f"rtol must be a number in (0, 1) (relative tolerance of sonine='auto'); got {v!r}")
     return float(v)
 
 
@@ -106,9 +118,9 @@ def parse_sonine(sonine, rtol=_d.SONINE_RTOL) -> tuple:
     checked at a fixed order too: a bad value is never ignored)."""
     if isinstance(sonine, str):
         if sonine != "auto":
-            raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
+            raise BadParameter("sonine", f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
     elif not _is_int(sonine) or not 1 <= int(sonine) <= NMAX:
-        raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
+        raise BadParameter("sonine", f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
     else:
         sonine = int(sonine)
     return sonine, parse_rtol(rtol)
@@ -117,14 +129,14 @@ def parse_sonine(sonine, rtol=_d.SONINE_RTOL) -> tuple:
 def parse_engine(v) -> str:
     """``"auto"``, ``"python"`` or ``"numba"``."""
     if not isinstance(v, str) or v not in ENGINES:
-        raise ValueError(f"engine must be 'auto', 'python' or 'numba'; got {v!r}")
+        raise BadParameter("engine", f"engine must be 'auto', 'python' or 'numba'; got {v!r}")
     return v
 
 
 def parse_on_failure(v) -> str:
     """``"raise"`` (:class:`granvisc.NoPhysicalSolution`) or ``"nan"`` (NaN there, the reason in the status)."""
     if not isinstance(v, str) or v not in ON_FAILURE:
-        raise ValueError(f"on_failure must be 'raise' or 'nan'; got {v!r}")
+        raise BadParameter("on_failure", f"on_failure must be 'raise' or 'nan'; got {v!r}")
     return v
 
 
@@ -136,7 +148,8 @@ def parse_mixture(v) -> Mixture:
 
 
 def check_state_mixture(state, mix: Mixture) -> None:
-    """Raise ValueError unless ``state`` was computed for a mixture with the same homogeneous state as ``mix``.
+    """Raise :class:`BadParameter` (a ValueError) unless ``state`` was computed for a mixture with the same
+    homogeneous state as ``mix``.
 
     The state (35) depends on the masses, fractions, alpha_ij and the collision
     frequencies x_j sigma_ij^(d-1) chi_ij (the dimension; diameters, phi and the contact model through chi);
@@ -144,20 +157,20 @@ def check_state_mixture(state, mix: Mixture) -> None:
     """
     other = state.mixture
     if other is None:
-        raise ValueError("state carries no mixture (build it with homogeneous_state(mixture)); cannot check that "
-                         "it belongs to this mixture")
+        raise BadParameter("state", "state carries no mixture (build it with homogeneous_state(mixture)); "
+                           "cannot check that it belongs to this mixture")
     if other is mix:
         return
     if other.dimension != mix.dimension:
-        raise ValueError(f"state was computed for dimension {other.dimension}; this mixture has dimension "
-                         f"{mix.dimension}")
+        raise BadParameter("state", f"state was computed for dimension {other.dimension}; this mixture has "
+                           f"dimension {mix.dimension}")
     if other.s != mix.s or other.shape != mix.shape:
-        raise ValueError(f"state was computed for a mixture of shape {other.shape} with {other.s} species; "
-                         f"this mixture has shape {mix.shape} and {mix.s}")
+        raise BadParameter("state", f"state was computed for a mixture of shape {other.shape} with {other.s} "
+                           f"species; this mixture has shape {mix.shape} and {mix.s}")
     for name in ("masses", "fractions", "diameters", "alpha_ij", "phi", "chi"):
         if not np.array_equal(getattr(other, name), getattr(mix, name)):
-            raise ValueError(f"state was computed for a different mixture ({name} differ); compute it with "
-                             "homogeneous_state(mixture) for this mixture")
+            raise BadParameter("state", f"state was computed for a different mixture ({name} differ); compute it "
+                               "with homogeneous_state(mixture) for this mixture")
 
 
 def parse_state(state, mixture: Mixture, K: int):
@@ -174,8 +187,8 @@ def parse_state(state, mixture: Mixture, K: int):
     if isinstance(state, Result):
         if parse_cumulants(state.cumulants) != K:
             want = cumulants_value(K)
-            raise ValueError(f"state was computed with cumulants={state.cumulants!r}; this call has "
-                             f"cumulants={want!r} (pass homogeneous_state(mixture, cumulants={want!r}))")
+            raise BadParameter("state", f"state was computed with cumulants={state.cumulants!r}; this call has "
+                               f"cumulants={want!r} (pass homogeneous_state(mixture, cumulants={want!r}))")
     else:
         from ._sonine_state import SonineState  # lazy: the Sonine-order modules import this one
 
@@ -183,8 +196,8 @@ def parse_state(state, mixture: Mixture, K: int):
             raise TypeError("state must be a granvisc Result (from homogeneous_state) or a "
                             f"granvisc.sonine.SonineState; got {type(state).__name__}")
         if state.K != K:
-            raise ValueError(f"state was computed with cumulants of order K = {state.K}; this call has cumulants "
-                             f"of order K = {K}")
+            raise BadParameter("state", f"state was computed with cumulants of order K = {state.K}; this call "
+                               f"has cumulants of order K = {K}")
     check_state_mixture(state, mixture)
     return state
 
@@ -202,7 +215,7 @@ def parse_quantities(v):
     names = _quantity_names()
     if isinstance(v, str) or not isinstance(v, (tuple, list)) or not all(isinstance(q, str) and q in names
                                                                          for q in v):
-        raise ValueError(f"quantities must be None or a tuple of names among {list(names)}; got {v!r}")
+        raise BadParameter("quantities", f"quantities must be None or a tuple of names among {list(names)}; got {v!r}")
     return tuple(v)
 
 
@@ -251,6 +264,13 @@ class Request:
     def cumulants_value(self):
         """``cumulants`` as a :class:`granvisc.Result` carries it: False (K = 0), True (K = 2) or K (>= 3)."""
         return cumulants_value(self.cumulants)
+
+    def as_kwargs(self) -> dict:
+        """The request as keyword arguments of :func:`granvisc.shear_viscosity` / :func:`granvisc.kinetic_viscosity`
+        (``mixture`` included; ``cumulants`` as :attr:`cumulants_value`)."""
+        return dict(mixture=self.mixture, thermostat=self.thermostat, cumulants=self.cumulants_value,
+                    sonine=self.sonine, rtol=self.rtol, engine=self.engine, on_failure=self.on_failure,
+                    state=self.state)
 
     @property
     def first_sonine_kernel(self) -> bool:

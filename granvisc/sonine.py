@@ -65,6 +65,7 @@ from ._sonine_state import (KMAX, SonineState, _collision_weight, _density, _dim
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
 from ._sonine_state import QMAX, _kstate_eval, _kstate_root, homogeneous_result  # noqa: F401
 from .mixture import Mixture
+from .request import make_request
 from .viscosity import SONINE_RTOL, THERMOSTATS, Result, check_sonine, homogeneous_state, shear_viscosity
 
 __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
@@ -377,12 +378,9 @@ def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str 
     ``cumulants`` computed here, else a :class:`SonineState`).  See :func:`granvisc.kinetic_viscosity`
     for the packaged form (``sonine="auto"`` too).
     """
-    if not isinstance(mixture, Mixture):
-        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
-    n = _check_order(sonine)
-    if thermostat not in THERMOSTATS:
-        raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
-    K = _order_of(cumulants)
+    req = make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, state=state)
+    n = _check_order(req.sonine)
+    K = req.cumulants
     if state is None and K <= 2:
         state = homogeneous_state(mixture, cumulants=K == 2, on_failure="nan")
     st = _state_for(mixture, K, state, on_failure="nan")
@@ -392,9 +390,11 @@ def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str 
 
 
 def _check_order(sonine):
-    if isinstance(sonine, (bool, np.bool_)) or not isinstance(sonine, (int, np.integer)) or not 1 <= int(sonine) <= NMAX:
-        raise ValueError(f"sonine must be an integer in [1, {NMAX}] or 'auto'; got {sonine!r}")
-    return int(sonine)
+    """A fixed order (already parsed by :func:`granvisc.request.parse_sonine`): ``"auto"`` is not one."""
+    if sonine == "auto":
+        raise ValueError(f"sonine must be an integer in [1, {NMAX}] here (kinetic_viscosity_sonine solves one "
+                         "fixed order; sonine='auto' is granvisc.kinetic_viscosity's); got 'auto'")
+    return sonine
 
 
 def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = THERMOSTAT, cumulants=CUMULANTS, *,
@@ -428,20 +428,15 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
         As :func:`granvisc.shear_viscosity` (``c`` = 2 a_{i,2}), with ``sonine`` the order used per
         point and ``truncation_error`` :math:`|\\eta_N-\\eta_{N-1}|/|\\eta_N|` (None at a fixed N = 1).
     """
-    sonine, rtol = check_sonine(sonine, rtol)
-    K = _order_of(cumulants)
-    if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
-        raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
+    req = make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol, engine=engine,
+                       on_failure=on_failure, state=state)
+    sonine, rtol, K = req.sonine, req.rtol, req.cumulants
     if level not in (1, 2):
         raise ValueError(f"level must be 1 (kinetic) or 2 (full); got {level!r}")
     if sonine == 1 and K <= 2 and not isinstance(state, SonineState):
         from .viscosity import kinetic_viscosity
         fn = shear_viscosity if level == 2 else kinetic_viscosity
         return fn(mixture, thermostat, K == 2, engine=engine, on_failure=on_failure, state=state)
-    if not isinstance(mixture, Mixture):
-        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mixture).__name__}")
-    if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
-        raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
     st = _state_for(mixture, K, state, engine=engine, on_failure=on_failure)
     status = np.array(np.reshape(st.status, (mixture.size,)), copy=True)
     from . import _engine

@@ -207,7 +207,9 @@ def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: b
     >>> int(r.sonine), bool(r.truncation_error <= 1e-4)
     (4, True)
     """
-    sonine, rtol = check_sonine(sonine, rtol)
+    req = _request.make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
+                                engine=engine, on_failure=on_failure, state=state)
+    sonine, rtol, cumulants = req.sonine, req.rtol, req.cumulants_value
     if sonine != 1 or _cumulant_order(cumulants):
         from . import sonine as _sonine  # lazy: granvisc.sonine imports granvisc.viscosity
 
@@ -229,7 +231,9 @@ def kinetic_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants:
     the convergence is judged on :math:`\\eta_k^*`, and ``truncation_error`` is that of
     :math:`\\eta_k^*`.
     """
-    sonine, rtol = check_sonine(sonine, rtol)
+    req = _request.make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
+                                engine=engine, on_failure=on_failure, state=state)
+    sonine, rtol, cumulants = req.sonine, req.rtol, req.cumulants_value
     if sonine != 1 or _cumulant_order(cumulants):
         from . import sonine as _sonine
 
@@ -252,6 +256,7 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, en
     integer K in [2, 5]: the state with :math:`a_{i,2}..a_{i,K}`
     (``granvisc.sonine.homogeneous_state_sonine``; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
     """
+    cumulants = _request.make_request(mixture, cumulants=cumulants, engine=engine, on_failure=on_failure).cumulants_value
     if _cumulant_order(cumulants):
         from . import sonine as _sonine
 
