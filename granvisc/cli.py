@@ -24,7 +24,9 @@ from .cli_args import add_mixture_args, mixture_kwargs
 from .mixture import Mixture
 from .sweep import DEFAULT_CHUNK
 from .sweep import SHORTHAND as SWEEPABLE
-from .viscosity import SONINE_RTOL, THERMOSTATS, check_sonine, shear_viscosity
+from .request import THERMOSTATS, BadParameter, cumulants_value, make_request, parse_cumulants, parse_sonine
+from .request import parse_thermostat
+from .viscosity import shear_viscosity
 
 #: the default mixture (Fig. 5's point, shared with ``esmc run``): read by the arguments and their help
 DEFAULTS = dict(_defaults.FIG5_MIXTURE)
@@ -33,7 +35,7 @@ DEFAULTS = dict(_defaults.FIG5_MIXTURE)
 def _mixture_args(p):
     add_mixture_args(p, DEFAULTS)
     t = p.add_argument_group("theory")
-    t.add_argument("--thermostat", choices=tuple(THERMOSTATS), default=_defaults.THERMOSTAT,
+    t.add_argument("--thermostat", default=None, metavar="{" + ",".join(THERMOSTATS) + "}",
                    help="driven: Gaussian thermostat xi = zeta (default); free: free cooling, xi = 0")
     t.add_argument("--no-cumulants", action="store_true", help="set c_i = 0 (as CFD codes such as MFIX do)")
     t.add_argument("--cumulants", type=_int_arg, default=None, metavar="K",
@@ -42,7 +44,7 @@ def _mixture_args(p):
                    help="Sonine order of the viscosity: 1 (default, the first Sonine approximation) .. 6, or auto "
                    "(the smallest order converged to --rtol)")
     t.add_argument("--rtol", type=float, default=None,
-                   help=f"relative tolerance of --sonine auto, in (0, 1) (default {SONINE_RTOL:g})")
+                   help=f"relative tolerance of --sonine auto, in (0, 1) (default {_defaults.SONINE_RTOL:g})")
 
 
 def _int_arg(text):
@@ -53,7 +55,7 @@ def _int_arg(text):
 
 
 def _sonine_arg(text):
-    """``auto`` or an integer (the range is checked by ``granvisc.viscosity.check_sonine``)."""
+    """``auto`` or an integer (the range is checked by :func:`granvisc.request.parse_sonine`)."""
     t = text.strip().lower()
     if t == "auto":
         return "auto"
@@ -63,33 +65,55 @@ def _sonine_arg(text):
         raise argparse.ArgumentTypeError(f"expected an integer 1..6 or auto, got {text!r}") from None
 
 
-def _theory_kwargs(a, spec_theory=None):
-    """cumulants, sonine, rtol from the flags (over a spec's [theory] entries), validated (ValueError names the flag)."""
+def _theory_options(a, spec_theory=None) -> dict:
+    """The theory options as given: parameter -> (value, where), ``where`` the flag or the spec's ``[theory]`` entry.
+
+    A flag given wins over the spec's entry; neither: the default of :mod:`granvisc.defaults`, named by its flag.
+    """
     th = spec_theory or {}
     if a.no_cumulants and a.cumulants is not None:
         raise ValueError("give either --no-cumulants or --cumulants K, not both")
-    if a.no_cumulants:
-        cumulants = False
-    elif a.cumulants is not None:
-        cumulants = a.cumulants
-        from ._generated.sonine_enskog import KMAX
 
-        if not 2 <= cumulants <= KMAX:
-            raise ValueError(f"--cumulants must be an integer K in [2, {KMAX}] (a_2..a_K); got {cumulants}")
-    else:
-        cumulants = th.get("cumulants", _defaults.CUMULANTS)
-    sonine = a.sonine if a.sonine is not None else th.get("sonine", _defaults.SONINE)
-    rtol = a.rtol if a.rtol is not None else th.get("rtol", SONINE_RTOL)
+    def pick(name, given, default):
+        if given is not None:
+            return given, "--" + name
+        if name in th:
+            return th[name], f"[theory] {name}"
+        return default, "--" + name
+
+    return dict(thermostat=pick("thermostat", a.thermostat, _defaults.THERMOSTAT),
+                cumulants=(False, "--no-cumulants") if a.no_cumulants else pick("cumulants", a.cumulants,
+                                                                                _defaults.CUMULANTS),
+                sonine=pick("sonine", a.sonine, _defaults.SONINE), rtol=pick("rtol", a.rtol, _defaults.SONINE_RTOL))
+
+
+def _named(options, parse):
+    """``parse()``, its :class:`granvisc.request.BadParameter` prefixed with the flag or spec entry of the value."""
     try:
-        sonine, rtol = check_sonine(sonine, rtol)
-    except ValueError as e:  # named as the user gave it: the flag, or the spec entry
-        so = "--sonine" if a.sonine is not None or not th else "[theory] sonine"
-        rt = "--rtol" if a.rtol is not None or not th else "[theory] rtol"
-        raise ValueError(str(e).replace("sonine must", f"{so} must").replace("rtol must", f"{rt} must")) from None
-    return cumulants, sonine, rtol
+        return parse()
+    except BadParameter as e:
+        where = options[e.parameter][1] if e.parameter in options else e.parameter
+        raise ValueError(f"{where}: {e}") from None
 
 
-def _theory_text(a, cumulants, sonine, rtol, r):
+def _request(a, mix):
+    """The :class:`granvisc.request.Request` of ``granvisc viscosity``: the flags through :func:`make_request`."""
+    o = _theory_options(a)
+    return _named(o, lambda: make_request(mix, **{k: v for k, (v, _) in o.items()}))
+
+
+def _sweep_theory(a, spec_theory):
+    """thermostat, cumulants (as a Result carries them), sonine, rtol of ``granvisc sweep``, each parsed by its
+    :mod:`granvisc.request` parser (a spec's words for cumulants too: ``"false"``)."""
+    o = _theory_options(a, spec_theory)
+    strings = o["cumulants"][1].startswith("[")
+    thermostat = _named(o, lambda: parse_thermostat(o["thermostat"][0]))
+    K = _named(o, lambda: parse_cumulants(o["cumulants"][0], strings=strings))
+    sonine, rtol = _named(o, lambda: parse_sonine(o["sonine"][0], o["rtol"][0]))
+    return thermostat, cumulants_value(K), sonine, rtol
+
+
+def _theory_text(cumulants, sonine, rtol, r):
     cum = ("neglected (c_i = 0)" if cumulants is False else "kept" if cumulants is True or cumulants == 2
            else f"a_2..a_{cumulants} (c_i = 2 a_2 shown)")
     if sonine == "auto":
@@ -120,9 +144,9 @@ def _fmt(v):
 
 def cmd_viscosity(a) -> int:
     kw = mixture_kwargs(a, DEFAULTS)
-    cumulants, sonine, rtol = _theory_kwargs(a)
-    mix = Mixture(**kw)
-    r = shear_viscosity(mix, thermostat=a.thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol)
+    req = _request(a, Mixture(**kw))
+    mix, thermostat, cumulants, sonine, rtol = req.mixture, req.thermostat, req.cumulants_value, req.sonine, req.rtol
+    r = shear_viscosity(**req.as_kwargs())
     if a.json:
         d = r.as_dict()
         d["mixture"] = {k: v for k, v in kw.items()}
@@ -131,13 +155,13 @@ def cmd_viscosity(a) -> int:
         print(json.dumps(d, indent=2))
         return 0
     s = mix.s
-    cum, order = _theory_text(a, cumulants, sonine, rtol, r)
+    cum, order = _theory_text(cumulants, sonine, rtol, r)
     lines = [
         f"granvisc {__version__}: Enskog shear viscosity, "
         + ("first Sonine approximation " if sonine == 1 else "beyond the first Sonine approximation ")
         + "(Garzo & Montanero, Phys. Rev. E 67, 021204 (2003))",
         f"mixture    {_describe_mixture(kw)}",
-        f"theory     thermostat: {a.thermostat} (xi = {'zeta' if a.thermostat == 'driven' else '0'}); "
+        f"theory     thermostat: {thermostat} (xi = {'zeta' if thermostat == 'driven' else '0'}); "
         f"cumulants: {cum}",
 
     ]
@@ -193,7 +217,6 @@ def cmd_sweep(a) -> int:
     from pathlib import Path
 
     from .sweep import ResultStore, SpecError, check_output_dir, load_spec, theory_sweep, write_table
-    from .validate import strict_bool
 
     spec = load_spec(a.spec, tables=("esmc",)) if a.spec else {}  # another program's table: refused below
     if spec.get("points"):
@@ -211,13 +234,8 @@ def cmd_sweep(a) -> int:
     unknown = set(th) - {"thermostat", "cumulants", "chunk", "sonine", "rtol"}
     if unknown:
         raise SpecError(f"unknown [theory] entries {sorted(unknown)}; allowed: thermostat, cumulants, chunk, sonine, rtol")
-    thermostat = a.thermostat or th.get("thermostat", _defaults.THERMOSTAT)
-    th_c = th.get("cumulants", _defaults.CUMULANTS)
-    if not (isinstance(th_c, int) and not isinstance(th_c, bool) and th_c >= 2):
-        th_c = strict_bool(th_c, "[theory] cumulants")
-    th = {**th, "cumulants": th_c}
     try:
-        cumulants, sonine, rtol = _theory_kwargs(a, th)
+        thermostat, cumulants, sonine, rtol = _sweep_theory(a, th)
     except ValueError as e:
         raise SpecError(str(e)) from None
     chunk = a.chunk if a.chunk is not None else th.get("chunk", DEFAULT_CHUNK)
@@ -273,7 +291,6 @@ def build_parser():
     )
     s.add_argument("spec", nargs="?", default=None, help="TOML sweep specification (optional)")
     _mixture_args(s)
-    s.set_defaults(thermostat=None)
     s.add_argument("--param", type=_grid_spec, action="append", metavar="NAME=START:STOP:NUM",
                    help=f"swept parameter ({', '.join(SWEEPABLE)}), or NAME=v1,v2,...; repeat for a grid")
     s.add_argument("--out", default=None, help=f"output CSV (written atomically; default {_defaults.SWEEP_OUT})")

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import argparse
 
-from .mixture import DIMENSIONS, PHI_LIMITS, PHI_MAX
+from .mixture import DIAMETER_MAX, DIMENSIONS, PHI_LIMITS, PHI_MAX
 
 __all__ = ["MIXTURE_FLAGS", "MIXTURE_TITLE", "floats", "add_mixture_args", "mixture_kwargs"]
 
@@ -55,7 +55,7 @@ def add_mixture_args(parser, defaults: dict | None = None, *, title: str = MIXTU
 
     g = parser.add_argument_group(title)
     g.add_argument("--mass-ratio", type=float, default=None, help="m1/m2 > 0" + tail("mass_ratio"))
-    g.add_argument("--size-ratio", type=float, default=None, help="sigma1/sigma2 > 0" + tail("size_ratio"))
+    g.add_argument("--size-ratio", type=float, default=None, help=f"sigma1/sigma2 in [{1 / DIAMETER_MAX:g}, {DIAMETER_MAX:g}]" + tail("size_ratio"))
     g.add_argument("--x1", type=float, default=None, help="mole fraction of species 1 in [0, 1]" + tail("x1"))
     g.add_argument("--masses", type=floats, default=None, help="comma-separated masses, e.g. 4,1,2")
     g.add_argument("--diameters", type=floats, default=None, help="comma-separated diameters")

@@ -34,7 +34,8 @@ import numpy as np
 from . import contact as _contact
 from . import defaults as _defaults
 
-__all__ = ["Mixture", "GranviscWarning", "PHI_MAX", "PHI_WARN", "DIMENSIONS", "PHI_LIMITS", "unit_ball_volume"]
+__all__ = ["Mixture", "GranviscWarning", "PHI_MAX", "PHI_WARN", "DIMENSIONS", "PHI_LIMITS", "unit_ball_volume",
+           "DIAMETER_MAX"]
 
 #: The dimensions the library knows: hard disks (2) and hard spheres (3, the seed paper's).
 DIMENSIONS = (2, 3)
@@ -58,6 +59,34 @@ def _check_dimension(dimension) -> int:
     return int(dimension)
 #: Tolerance on the sum of the mole fractions.
 FRACTION_SUM_TOL = 1e-9
+#: Diameters (in any unit) and the size ratio lie in [1/DIAMETER_MAX, DIAMETER_MAX].  The theory forms d-th
+#: powers of the diameters and products of them (n sigma^d, the beta sigma_i sigma_j/sigma_ij of the contact
+#: values (51)), which leave the double range for extreme ones: measured (d = 3, phi = 0.2, first Sonine and
+#: N = 2), every diameter in [1e-50, 1e50] gives finite results, 1e+-60 overflow (size_ratio=1e300 ended in
+#: "contact model returned chi_ij outside (0, inf)").  1e25 keeps a factor 1e25 from that edge, and the widest
+#: spread it allows (1e50) is inside the measured one.
+DIAMETER_MAX = 1e25
+
+
+def _is_index(v) -> bool:
+    """An integer (numpy integers too), not a bool: a species index."""
+    return isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+
+
+def _check_reference(reference, s: int) -> tuple:
+    """``reference`` as a pair of species indices in [0, s - 1]; default (0, 1), (0, 0) for one species.
+
+    Only integers: ``(0.7, 1.2)``, ``('0', '1')``, ``'01'``, ``(True, False)``, ``5`` are a ``ValueError``
+    (``int()`` would truncate or parse them).
+    """
+    if reference is None:
+        return (0, 1) if s > 1 else (0, 0)
+    pair = None
+    if not isinstance(reference, (str, bytes)) and np.ndim(reference) == 1:
+        pair = tuple(reference)
+    if pair is None or len(pair) != 2 or not all(_is_index(r) and 0 <= int(r) < s for r in pair):
+        raise ValueError(f"reference must be two species indices (integers) in [0, {s - 1}]; got {_short(reference)}")
+    return tuple(int(r) for r in pair)
 
 
 class GranviscWarning(UserWarning):
@@ -90,7 +119,10 @@ def _as_float_array(value, name):
     elif raw.dtype.kind not in "iuf":
         raise ValueError(f"{name} must be a number or an array of numbers; got {_short(value)}"
                          + (" (a bool is not a number here)" if raw.dtype.kind == "b" else ""))
-    a = np.array(raw, dtype=float, copy=True)
+    try:
+        a = np.array(raw, dtype=float, copy=True)
+    except OverflowError:  # a Python integer beyond the float range (10**400)
+        raise ValueError(f"{name} must be finite (no NaN or inf); got {_short(value)}, beyond the float range") from None
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be finite (no NaN or inf); got {_short(value)}")
     return a
@@ -142,11 +174,13 @@ class Mixture:
     alpha_ij : array_like, shape (..., s, s), optional
         The full symmetric matrix :math:`\\alpha_{ij}` instead of ``alpha``.
     mass_ratio, size_ratio, x1 : array_like, optional
-        Binary shorthand: :math:`m_1/m_2 > 0`, :math:`\\sigma_1/\\sigma_2 > 0`,
+        Binary shorthand: :math:`m_1/m_2 > 0`, :math:`\\sigma_1/\\sigma_2` in [1e-25, 1e25]
+        (:data:`DIAMETER_MAX`),
         :math:`x_1 \\in [0, 1]` (defaults 1, 1, 1/2, ``granvisc.defaults.SHORTHAND``,
         when the other shorthand parameters are given).
     masses, diameters : sequence or array_like, shape (..., s), optional
-        Masses [any mass unit] and diameters [any length unit], positive.
+        Masses [any mass unit], positive, and diameters [any length unit], in [1e-25, 1e25]
+        (:data:`DIAMETER_MAX`).
         A diameter list defaults to all ones, a mass list to all ones.
     fractions : sequence or array_like, shape (..., s), optional
         Mole fractions, each in [0, 1], summing to 1 (default: equal).
@@ -216,14 +250,15 @@ class Mixture:
             sr = _as_float_array(_defaults.SIZE_RATIO if size_ratio is None else size_ratio, "size_ratio")
             xx = _as_float_array(_defaults.X1 if x1 is None else x1, "x1")
             _check_range(mr, "mass_ratio", 0.0, np.inf, True, True)
-            _check_range(sr, "size_ratio", 0.0, np.inf, True, True)
+            _check_range(sr, "size_ratio", 1.0 / DIAMETER_MAX, DIAMETER_MAX, False, False)
             _check_range(xx, "x1", 0.0, 1.0, False, False)
             m = np.stack(np.broadcast_arrays(mr, np.ones_like(mr)), axis=-1)
             d = np.stack(np.broadcast_arrays(sr, np.ones_like(sr)), axis=-1)
             x = np.stack(np.broadcast_arrays(xx, 1.0 - xx), axis=-1)
         else:
-            given = [a for a in (masses, diameters, fractions) if a is not None]
-            s = _species_array(given[0], "species parameters").shape[-1]
+            first, value = next((n, v) for n, v in (("masses", masses), ("diameters", diameters),
+                                                     ("fractions", fractions)) if v is not None)
+            s = _species_array(value, first).shape[-1]
             m = np.ones(s) if masses is None else _species_array(masses, "masses")
             d = np.ones(s) if diameters is None else _species_array(diameters, "diameters")
             x = np.full(s, 1.0 / s) if fractions is None else _species_array(fractions, "fractions")
@@ -231,7 +266,7 @@ class Mixture:
             if len(set(counts.values())) != 1:
                 raise ValueError(f"masses, diameters and fractions name different numbers of species: {counts}")
             _check_range(m, "masses", 0.0, np.inf, True, True)
-            _check_range(d, "diameters", 0.0, np.inf, True, True)
+            _check_range(d, "diameters", 1.0 / DIAMETER_MAX, DIAMETER_MAX, False, False)
             _check_range(x, "fractions", 0.0, 1.0, False, False)
             total = np.sum(x, axis=-1)
             if np.any(np.abs(total - 1.0) > FRACTION_SUM_TOL):
@@ -272,11 +307,7 @@ class Mixture:
         except ValueError:
             raise ValueError("the parameters do not broadcast to a common shape") from None
 
-        if reference is None:
-            reference = (0, 1) if s > 1 else (0, 0)
-        reference = tuple(int(r) for r in reference)
-        if len(reference) != 2 or not all(0 <= r < s for r in reference):
-            raise ValueError(f"reference must be two species indices in [0, {s - 1}]; got {reference!r}")
+        reference = _check_reference(reference, s)
 
         model = _contact.resolve(contact, dimension)
         set_ = object.__setattr__
@@ -414,9 +445,12 @@ class Mixture:
         The reference pair follows the species, so every reduced output is
         permuted in the same way and nothing else changes.
         """
+        given = order
+        order = list(order) if not isinstance(order, (str, bytes)) and np.ndim(order) == 1 else None
+        if (order is None or not all(_is_index(k) for k in order)
+                or sorted(int(k) for k in order) != list(range(self.s))):
+            raise ValueError(f"order must be a permutation of range({self.s}) (integers); got {_short(given)}")
         order = [int(k) for k in order]
-        if sorted(order) != list(range(self.s)):
-            raise ValueError(f"order must be a permutation of range({self.s}); got {order!r}")
         inv = {old: new for new, old in enumerate(order)}
         return Mixture(
             phi=self.phi,

@@ -12,6 +12,8 @@ The one definition of the bits: the kernel (``granvisc._kernel``) imports them f
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 OK = 0
@@ -51,14 +53,19 @@ class NoPhysicalSolution(ValueError):
 
 
 def describe(code: int) -> str:
-    """Human-readable reasons for a status code; bits this version does not know are named as such."""
-    if isinstance(code, (bool, np.bool_)) or not isinstance(code, (int, np.integer)):
-        try:
-            f = float(code)
-        except (TypeError, ValueError):
-            raise ValueError(f"status code must be an integer; got {code!r}") from None
+    """Human-readable reasons for a status code; bits this version does not know are named as such.
+
+    ``code``: a non-negative integer (numpy integers, 0-d arrays and integral floats such as a table's ``4.0``
+    too).  Strings (``'4'``), bools and other numbers are a ``ValueError``.
+    """
+    if isinstance(code, np.ndarray) and code.ndim == 0:
+        code = code[()]
+    if isinstance(code, (bool, np.bool_)) or not isinstance(code, numbers.Real):
+        raise ValueError(f"status code must be a non-negative integer (a bit set); got {code!r}")
+    if not isinstance(code, numbers.Integral):
+        f = float(code)
         if not f.is_integer():
-            raise ValueError(f"status code must be an integer; got {code!r}")
+            raise ValueError(f"status code must be a non-negative integer (a bit set); got {code!r}")
         code = int(f)
     code = int(code)
     if code < 0:
