@@ -81,6 +81,7 @@ def parse_cumulants(v, *, strings: bool = False) -> int:
     ``strings`` (spec files, command lines: the words of :func:`granvisc.validate.strict_bool` and
     integers written out) - strings are a ``ValueError`` naming ``cumulants``.
     """
+    given = v
     if _is_bool(v):
         return 2 if v else 0
     if strings and isinstance(v, str):
@@ -97,7 +98,7 @@ def parse_cumulants(v, *, strings: bool = False) -> int:
             return 2 * k
         if 2 <= k <= KMAX:
             return k
-    raise _cumulants_error(v)
+    raise _cumulants_error(given)
 
 
 def cumulants_value(K: int):
@@ -295,7 +296,7 @@ def make_request(mixture, *, thermostat=_d.THERMOSTAT, cumulants=_d.CUMULANTS, s
     >>> make_request(r.mixture, thermostat="cold")
     Traceback (most recent call last):
     ...
-    ValueError: thermostat must be one of ['driven', 'free']; got 'cold'
+    granvisc.request.BadParameter: thermostat must be one of ['driven', 'free']; got 'cold'
     """
     mixture = parse_mixture(mixture)
     thermostat = parse_thermostat(thermostat)

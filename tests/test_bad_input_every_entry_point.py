@@ -131,6 +131,11 @@ def test_kinetic_viscosity_sonine_thermostat_list_is_the_documented_value_error(
         gs.kinetic_viscosity_sonine(MIX, thermostat=["driven"])
 
 
+def test_kinetic_viscosity_sonine_solves_one_fixed_order():
+    with pytest.raises(ValueError, match=r"^sonine must be an integer in \[1, 6\] here \(kinetic_viscosity_sonine "):
+        gs.kinetic_viscosity_sonine(MIX, sonine="auto")
+
+
 def test_the_theory_column_is_always_the_driven_theory():
     with pytest.raises(ValueError, match="thermostat must be 'driven' for the theory column"):
         esmc_theory.theory_values(MIX, thermostat="free")
