@@ -25,8 +25,8 @@ import numpy as np
 
 import granvisc
 from esmc import _numba
-from esmc.advance import CF_GREB, IS_NCAND, IS_NCOLL, IS_STEP
-from esmc.api import _run_kernel, plan
+from esmc.layout import CF_GREB, IS_NCAND, IS_NCOLL, IS_STEP
+from esmc.api import run_kernel, plan
 from esmc.state import make_config, new_state
 
 FIG5 = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.8)
@@ -40,7 +40,7 @@ def setup(N, R, baseline=False, h=3e-3):
     if baseline:
         cfg[:, CF_GREB] = -1.0  # |gamma| > -1 always: rebase (O(N)) after every step
     state = new_state(system, R, 1, layout["nbins"])
-    _run_kernel(system, cfg, state, layout, 20)  # compile / warm up
+    run_kernel(system, cfg, state, layout, 20)  # compile / warm up
     return system, cfg, state, layout
 
 
@@ -49,14 +49,14 @@ def measure(N, R, threads, repeats, seconds, baseline=False):
     system, cfg, state, layout = setup(N, R, baseline)
     # steps for ~`seconds` from a short probe
     t0 = time.perf_counter()
-    _run_kernel(system, cfg, state, layout, 50)
+    run_kernel(system, cfg, state, layout, 50)
     per_step = max((time.perf_counter() - t0) / 50, 1e-7)
     steps = max(10, int(seconds / per_step))
     rows = []
     for _ in range(repeats):
         c0, a0, s0 = state.ist[:, IS_NCAND].sum(), state.ist[:, IS_NCOLL].sum(), state.ist[:, IS_STEP].sum()
         t0 = time.perf_counter()
-        _run_kernel(system, cfg, state, layout, steps)
+        run_kernel(system, cfg, state, layout, steps)
         el = time.perf_counter() - t0
         cand = state.ist[:, IS_NCAND].sum() - c0
         coll = state.ist[:, IS_NCOLL].sum() - a0

@@ -50,7 +50,7 @@ CACHE = os.environ.get("ESMC_NUMBA_CACHE", "1") != "0"
 
 #: The modules that define numba kernels (or constants the kernels inline); a change in any
 #: of them invalidates the package's numba cache.  A new kernel module must be added here.
-KERNEL_MODULES = ("_numba.py", "advance.py", "collide.py", "measure.py", "rng.py", "state.py", "stream.py")
+KERNEL_MODULES = ("_numba.py", "advance.py", "collide.py", "layout.py", "measure.py", "rng.py", "state.py", "stream.py")
 
 
 def _drop_stale_cache() -> None:

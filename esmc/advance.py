@@ -24,7 +24,7 @@ A step (Section V, in the paper's order):
    partial temperatures (``retune_bounds``).
 
 What the collision stage and step 5 measure beyond what the dynamics needs is
-set by the bit mask ``CF_MEAS`` (``MEAS_*`` of :mod:`esmc.measure`); the
+set by the bit mask ``CF_MEAS`` (``MEAS_*`` of :mod:`esmc.layout`); the
 dynamics does not depend on it.
 
 Dimension.  ``CF_DIM`` is d = 3 (spheres) or 2 (disks): the temperature is
@@ -34,7 +34,7 @@ collision stage draws :math:`\\hat\\sigma` on the sphere or on the circle.  For 
 is the one it was before disks were added (``dim * ntot`` with ``dim = 3.0`` is ``3.0 * ntot``,
 ``dim * (dim + 2.0)`` is 15.0), so 3-d runs are bit for bit unchanged.
 
-All per-replica state lives in arrays (see :mod:`esmc.state`), so a run can be
+All per-replica state lives in arrays (see :mod:`esmc.state`; their layout: :mod:`esmc.layout`), so a run can be
 stopped after any call of :func:`advance` and resumed bit-for-bit.
 """
 
@@ -43,16 +43,43 @@ from __future__ import annotations
 import numpy as np
 
 from ._numba import jit, pjit, prange
-from .collide import A_CLIP, A_D2, A_D2RB, A_NBOUND, A_NCAND, A_NCOLL, A_PC, A_PC70, BOUND_SIGMAS, NACC, PR_ELL, collide
-from .measure import (
+from .collide import BOUND_SIGMAS, collide
+from .layout import (
+    A_CLIP,
+    A_D2,
+    A_D2RB,
+    A_NBOUND,
+    A_NCAND,
+    A_NCOLL,
+    A_PC,
+    A_PC70,
+    CF_A,
+    CF_CREB,
+    CF_DIM,
+    CF_GREB,
+    CF_H,
+    CF_LREB,
+    CF_MEAS,
+    CF_NTOT,
+    CF_NUC,
+    CF_T0,
+    CF_THERMO,
+    IS_NBOUND,
+    IS_NCAND,
+    IS_NCOLL,
+    IS_NREB,
+    IS_SINCE,
+    IS_STEP,
     MEAS_LITERAL,
     MEAS_MOM4,
     MEAS_PC,
     MEAS_ZETA,
+    NACC,
+    PR_ELL,
     S_ASTAR,
     S_CLIP,
-    S_NBOUND,
     S_LNT,
+    S_NBOUND,
     S_NCAND,
     S_NCOLL,
     S_NSTEPS,
@@ -63,42 +90,16 @@ from .measure import (
     S_SPECIES,
     S_ZETA,
     S_ZETA_ACC,
-    kinetic_energy2,
-    species_second,
-    species_v2,
-    species_v4,
+    ST_GAM,
+    ST_LAM,
+    ST_SNU,
+    ST_TIME,
 )
+from .measure import kinetic_energy2, species_second, species_v2, species_v4
 from .stream import rebase, stream, thermostat_factor
 
-# ---- run constants, array (NCF,) ----------------------------------------
-CF_A = 0  # shear rate a [1/time]
-CF_H = 1  # h = nu dt [-]
-CF_NUC = 2  # nu(T) = CF_NUC sqrt(T) [1/(time sqrt(energy))]
-CF_NTOT = 3  # N, particles per replica
-CF_GREB = 4  # rebase when |gamma| exceeds this [-]
-CF_LREB = 5  # rebase when |ln lambda| exceeds this [-]
-CF_CREB = 6  # rebase after this many collisions per particle since the last one [-]
-CF_T0 = 7  # initial temperature [energy]
-CF_THERMO = 8  # 1: Gaussian thermostat xi = zeta (driven); 0: none (xi = 0)
-CF_MEAS = 9  # diagnostics bit mask (MEAS_* of esmc.measure)
-CF_DIM = 10  # dimension d: 3 (spheres) or 2 (disks, velocities in the x-y plane)
-NCF = 11
-
-# ---- per-replica float scalars, array (R, NST) ---------------------------
-ST_LAM = 0  # lambda of S [-]
-ST_GAM = 1  # gamma of S [-]
-ST_SNU = 2  # nu-time s = int nu dt [-]
-ST_TIME = 3  # physical time [time]
-NST = 4
-
-# ---- per-replica counters, array (R, NIST) int64 -------------------------
-IS_STEP = 0  # steps done
-IS_NCAND = 1  # candidates
-IS_NCOLL = 2  # accepted collisions
-IS_SINCE = 3  # accepted collisions since the last rebase
-IS_NREB = 4  # rebases
-IS_NBOUND = 5  # raises of omega_max
-NIST = 6
+# The layout of the run constants (CF_*), the per-replica scalars (ST_*) and counters (IS_*) is in
+# esmc.layout.
 
 
 @jit

@@ -27,6 +27,7 @@ import numpy as np
 from runkit.canonical import sorted_json
 from runkit.files import atomic_open
 
+from . import defaults as _defaults
 from .state import State
 
 FORMAT = "esmc-checkpoint-1"
@@ -36,10 +37,22 @@ class CheckpointError(ValueError):
     """A checkpoint that cannot be used for the requested run."""
 
 
-def default_checkpoint_path(params: dict) -> str:
-    """``.esmc_checkpoints/<hash of the parameters>.ckpt.npz`` in the working directory."""
+def default_checkpoint_path(params: dict | None = None, out=None) -> str:
+    """The checkpoint of a run that names none: next to its output file ``out``, else by its parameters.
+
+    With ``out``: in ``out``'s folder, ``out``'s name without ``.npz`` and with
+    :data:`esmc.defaults.CHECKPOINT_SUFFIX` (``res/a.npz`` -> ``res/a.ckpt.npz``), wherever the
+    working directory is.  Without: ``run-<hash of params>`` with that suffix in the folder
+    :data:`esmc.defaults.CHECKPOINT_DIR` of the working directory.
+    """
+    if out is not None:
+        out = os.fspath(out)
+        base = out[:-4] if out.endswith(".npz") else out
+        return base + _defaults.CHECKPOINT_SUFFIX
+    if params is None:
+        raise ValueError("default_checkpoint_path needs the run's parameters or its output file (out=)")
     key = hashlib.sha256(sorted_json(params).encode()).hexdigest()[:16]
-    return os.path.join(".esmc_checkpoints", f"run-{key}.ckpt.npz")
+    return os.path.join(_defaults.CHECKPOINT_DIR, f"run-{key}{_defaults.CHECKPOINT_SUFFIX}")
 
 
 def save(path: str, state: State, meta: dict) -> None:
@@ -231,9 +244,8 @@ def check_run(path: str, state: State, meta: dict, params: dict, system, nbins: 
     CheckpointError
         Naming the file and the first inconsistency.
     """
-    from .advance import IS_NCAND, IS_NCOLL, IS_STEP, NIST, NST, ST_LAM
-    from .collide import PR_W0
-    from .measure import M_XX, M_ZZ, NSUM, n_series, recompute_sums
+    from .layout import IS_NCAND, IS_NCOLL, IS_STEP, M_XX, M_ZZ, NIST, NSUM, NST, PR_W0, ST_LAM, n_series
+    from .measure import recompute_sums
 
     if meta.get("params") != json.loads(sorted_json(params)):
         raise CheckpointError(

@@ -81,31 +81,32 @@ from __future__ import annotations
 import numpy as np
 
 from ._numba import jit
-from .measure import MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA, add_particle, add_particle2
+from .layout import (
+    A_CLIP,
+    A_D2,
+    A_D2RB,
+    A_NBOUND,
+    A_NCAND,
+    A_NCOLL,
+    A_PC,
+    A_PC70,
+    A_TOUCH,
+    MEAS_LITERAL,
+    MEAS_MOM4,
+    MEAS_PC,
+    MEAS_ZETA,
+    PR_DISS,
+    PR_ELL,
+    PR_MRED,
+    PR_MUIJ,
+    PR_MUJI,
+    PR_OPA,
+    PR_RATE,
+)
+from .measure import add_particle, add_particle2
 from .rng import to_unit, xo_next
 
-# ---- per ordered pair parameters, array (s, s, NPAIR) --------------------
-PR_ELL = 0  # transfer length: sigma_ij (0 in the Boltzmann limit phi = 0) [length]
-PR_RATE = 1  # S_d sigma_ij^(d-1) n_j chi_ij (d = 3: 4 pi sigma_ij^2; d = 2: 2 pi sigma_ij): omega = PR_RATE |g.sigma| [1/length]
-PR_MUJI = 2  # mu_ji = m_j/(m_i+m_j) [-]
-PR_MUIJ = 3  # mu_ij = m_i/(m_i+m_j) [-]
-PR_OPA = 4  # 1 + alpha_ij [-]
-PR_MRED = 5  # m_i m_j/(m_i+m_j) [mass]
-PR_DISS = 6  # (1 - alpha_ij^2) m_i m_j/(m_i+m_j): loss of sum m V^2 per (g.sigma)^2 [mass]
-PR_W0 = 7  # initial bound of g.sigma in units of sqrt(T) [sqrt(1/mass)]
-NPAIR = 8
-
-# ---- per-step accumulators of one replica, array (NACC,) ----------------
-A_PC = 0  # 6: sum over candidates of p * transfer (Rao-Blackwellised (70)) [mass length velocity]
-A_PC70 = 6  # 6: sum over accepted collisions of the transfer (literal (70))
-A_D2 = 12  # sum m V^2 lost in accepted collisions
-A_D2RB = 13  # sum over candidates of p * (sum m V^2 lost)
-A_NCAND = 14  # candidates
-A_NCOLL = 15  # accepted collisions
-A_NBOUND = 16  # times omega_max was raised
-A_TOUCH = 17  # sum of the first-touch loads (kept so that they are not optimised away)
-A_CLIP = 18  # acceptance probability lost to too-low bounds: sum over raises of (g.sigma/g_max - 1)
-NACC = 19
+# The pair constants (PR_*) and the accumulators (A_*) are laid out in esmc.layout.
 
 
 #: Bounds :math:`g_{\max}` on :math:`g\cdot\hat\sigma` in thermal standard deviations
@@ -130,6 +131,182 @@ INV31 = 1.0 / 2147483648.0
 BATCH = 32
 
 
+
+# ---- the steps of the stage, one function each (Numba inlines them into collide) ----------------
+
+
+@jit
+def pair_draws(pair, carry, i, j, ni, gm, dt):
+    """Number of draws of the ordered pair (i, j) in this step; the fractional part is carried.
+
+    :math:`\\tfrac12 N_i\\omega_{\\max}\\Delta t` candidates (Section V), two per draw, with
+    :math:`\\omega_{\\max} = ` ``PR_RATE`` :math:`g_{\\max}`; ``carry[i, j]`` is updated.
+    """
+    # (1/2) N_i omega_max dt candidates = (1/4) N_i omega_max dt draws
+    x = 0.25 * ni * pair[i, j, PR_RATE] * gm * dt + carry[i, j]
+    nd = int(x)
+    carry[i, j] = x - nd
+    return nd
+
+
+@jit
+def random_axis(s0, s1, s2, s3, planar):
+    """A random unit vector :math:`\\hat\\sigma`, uniform on the sphere (or on the circle in the x-y plane).
+
+    Returns ``(ex, ey, ez, s0, s1, s2, s3)``: the vector and the advanced xoshiro256** state.
+    """
+    # a point (u1, u2) uniform in the unit disk by rejection, two
+    # 32-bit uniforms per word (resolution 2**-32 on the axis components)
+    while True:
+        r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
+        u1 = (np.float64(r >> _U32) + 0.5) * INV31 - 1.0
+        u2 = (np.float64(r & _LO32) + 0.5) * INV31 - 1.0
+        q = u1 * u1 + u2 * u2
+        if q < 1.0:
+            break
+    if planar:
+        # uniform on the circle: the doubled polar angle of (u1, u2), (cos 2t, sin 2t);
+        # q > 0 always (u1, u2 are odd multiples of 2**-32)
+        iq = 1.0 / q
+        return (u1 * u1 - u2 * u2) * iq, 2.0 * u1 * u2 * iq, 0.0, s0, s1, s2, s3
+    # uniform on the sphere (Marsaglia 1972)
+    f = 2.0 * np.sqrt(1.0 - q)
+    return u1 * f, u2 * f, 1.0 - 2.0 * q, s0, s1, s2, s3
+
+
+@jit
+def draw_candidates(U, nb, oi, oj, uni, unl, same, planar, s0, s1, s2, s3, bk, bl, bx, by, bz, bu, touch):
+    """Candidate selection for one batch: ``nb`` draws (k, l, :math:`\\hat\\sigma`, u) into ``bk`` ... ``bu``.
+
+    *k* is uniform in species *i* (``oi``, ``uni`` particles), *l* uniform in species *j*
+    (``oj``, ``unl`` candidates; ``same``: the other particles of species *i*), and *u* the
+    uniform number of the acceptance.  The x velocities of the two particles are read
+    (first touch, added to ``touch``) so that their cache misses overlap.  Returns
+    ``(touch, s0, s1, s2, s3)``.
+    """
+    for b in range(nb):
+        # both particle indices from one 64-bit word: top and bottom 32 bits,
+        # scaled by multiply-shift (Lemire); non-uniformity <= N/2**32 (< 1e-4)
+        r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
+        kk = np.int64(((r >> _U32) * uni) >> _U32)
+        ll = np.int64(((r & _LO32) * unl) >> _U32)
+        if same and ll >= kk:
+            ll += 1
+        k = oi + kk
+        l = oj + ll
+        bx[b], by[b], bz[b], s0, s1, s2, s3 = random_axis(s0, s1, s2, s3, planar)
+        r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
+        bk[b] = k
+        bl[b] = l
+        bu[b] = to_unit(r)
+        touch += U[k, 0] + U[l, 0]
+    return touch, s0, s1, s2, s3
+
+
+@jit
+def approach_speeds(U, k, l, ex, ey, ez, lam, gam, shift):
+    """:math:`g_\\pm = g(\\pm\\hat\\sigma)\\cdot(\\pm\\hat\\sigma)`, clipped at 0, of the draw's two candidates.
+
+    :math:`g_{k\\ell} = V_k - V_\\ell - a\\sigma_{ij}\\hat\\sigma_y\\hat x` (Section V) with :math:`V = SU`;
+    ``shift`` is :math:`a\\sigma_{ij}`.
+    """
+    dux = U[k, 0] - U[l, 0]
+    duy = U[k, 1] - U[l, 1]
+    duz = U[k, 2] - U[l, 2]
+    # c.sigma with c = V_k - V_l, and the shift: g(+-s).(+-s) = +-c.s - a sigma_ij s_x s_y
+    cs = lam * ((dux - gam * duy) * ex + duy * ey + duz * ez)
+    sh = shift * ex * ey
+    return max(cs - sh, 0.0), max(-cs - sh, 0.0)
+
+
+@jit
+def rao_blackwell_transfer(w, ex, ey, ez, rb0, rb1, rb2, rb3, rb4, rb5):
+    """Add ``w`` :math:`\\hat\\sigma\\hat\\sigma` (xx yy zz xy xz yz) to the Rao-Blackwellised (70) sums."""
+    rb0 += w * ex * ex
+    rb1 += w * ey * ey
+    rb2 += w * ez * ez
+    rb3 += w * ex * ey
+    rb4 += w * ex * ez
+    rb5 += w * ey * ez
+    return rb0, rb1, rb2, rb3, rb4, rb5
+
+
+@jit
+def rao_blackwell_dissipation(diss, pp, pn, gp, gn):
+    """Expected loss of :math:`\\sum mV^2` of the draw: :math:`\\sum_\\pm p_\\pm (1-\\alpha_{ij}^2)m_{ij}g_\\pm^2` (23)."""
+    return diss * (min(pp, 1.0) * gp * gp + min(pn, 1.0) * gn * gn)
+
+
+@jit
+def accepted_candidate(u, pp, pn, gp, gn):
+    """Acceptance: ``(g, side)`` of the candidate the uniform ``u`` accepts, ``(0, 0)`` if none.
+
+    The first candidate (``side = +1``) is accepted if :math:`u < p_+`, the second (``-1``) if
+    :math:`p_+ \\le u < p_+ + p_-` (see :func:`collide`).
+    """
+    if u >= pp + pn:
+        return 0.0, 0.0
+    if u < pp:
+        return gp, 1.0
+    return gn, -1.0
+
+
+@jit
+def scatter(U, sums, pair, i, j, k, l, ex, ey, ez, sg, gsel, il, gam, do_m4):
+    """Scattering rules (67)-(68) of the accepted candidate along ``sg`` :math:`\\hat\\sigma`, applied through :math:`S^{-1}`.
+
+    Updates the velocities of *k* (species *i*) and *l* (species *j*) and the moment sums.
+    """
+    ukx = U[k, 0]
+    uky = U[k, 1]
+    ukz = U[k, 2]
+    ulx = U[l, 0]
+    uly = U[l, 1]
+    ulz = U[l, 2]
+    muji = pair[i, j, PR_MUJI]
+    muij = pair[i, j, PR_MUIJ]
+    opa = pair[i, j, PR_OPA]
+    jmp = sg * opa * gsel
+    wx = il * (ex + gam * ey)
+    wy = il * ey
+    wz = il * ez
+    ck = muji * jmp
+    cl = muij * jmp
+    nkx = ukx - ck * wx
+    nky = uky - ck * wy
+    nkz = ukz - ck * wz
+    nlx = ulx + cl * wx
+    nly = uly + cl * wy
+    nlz = ulz + cl * wz
+    U[k, 0] = nkx
+    U[k, 1] = nky
+    U[k, 2] = nkz
+    U[l, 0] = nlx
+    U[l, 1] = nly
+    U[l, 2] = nlz
+    if do_m4:
+        add_particle(sums, i, ukx, uky, ukz, -1.0)
+        add_particle(sums, i, nkx, nky, nkz, 1.0)
+        add_particle(sums, j, ulx, uly, ulz, -1.0)
+        add_particle(sums, j, nlx, nly, nlz, 1.0)
+    else:
+        add_particle2(sums, i, ukx, uky, ukz, -1.0)
+        add_particle2(sums, i, nkx, nky, nkz, 1.0)
+        add_particle2(sums, j, ulx, uly, ulz, -1.0)
+        add_particle2(sums, j, nlx, nly, nlz, 1.0)
+
+
+@jit
+def literal_transfer(acc, t, ex, ey, ez):
+    """Add one accepted collision's transfer ``t`` :math:`\\hat\\sigma\\hat\\sigma` to the literal (70) sums (even in the side)."""
+    acc[A_PC70 + 0] += t * ex * ex
+    acc[A_PC70 + 1] += t * ey * ey
+    acc[A_PC70 + 2] += t * ez * ez
+    acc[A_PC70 + 3] += t * ex * ey
+    acc[A_PC70 + 4] += t * ex * ez
+    acc[A_PC70 + 5] += t * ey * ez
+
+
 @jit
 def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, flags, dim):
     """Run the collision stage of one step for one replica.
@@ -148,6 +325,12 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
     :math:`g_- = -g_+`: exactly one of the two can collide, and no random number
     is wasted on the half of the sphere where :math:`g\\cdot\\hat\\sigma < 0`.
 
+    The steps, one function each: :func:`pair_draws` (how many draws), :func:`draw_candidates`
+    (candidate selection, a batch at a time), :func:`approach_speeds` (:math:`g_\\pm`),
+    :func:`rao_blackwell_transfer` and :func:`rao_blackwell_dissipation` (the expected (70) and
+    (23) over every candidate), :func:`accepted_candidate` (acceptance), the raise of the bound,
+    :func:`scatter` ((67)-(68)), :func:`literal_transfer` ((70) over accepted collisions).
+
     Parameters
     ----------
     U : ndarray (N, 3)
@@ -155,7 +338,7 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
     off : ndarray (s+1,) int64
         Species blocks: species *i* is ``U[off[i]:off[i+1]]``.
     pair : ndarray (s, s, NPAIR)
-        Pair constants (``PR_*``).
+        Pair constants (``PR_*`` of :mod:`esmc.layout`).
     lam, gam : float
         Thermostat scale :math:`\\lambda` [-] and accumulated strain :math:`\\gamma` [-] of S.
     a : float
@@ -174,10 +357,10 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
     rng : ndarray (4,) uint64
         This replica's xoshiro256** state.  Updated.
     acc : ndarray (NACC,)
-        Accumulators (``A_*``); added to, not reset.  ``A_NCAND`` counts
+        Accumulators (``A_*`` of :mod:`esmc.layout`); added to, not reset.  ``A_NCAND`` counts
         candidates (two per draw).
     flags : int
-        Diagnostics to accumulate (``MEAS_*`` bits of :mod:`esmc.measure`): the
+        Diagnostics to accumulate (``MEAS_*`` bits of :mod:`esmc.layout`): the
         Rao-Blackwellised transfer (``MEAS_PC``) and dissipation (``MEAS_ZETA``)
         over every candidate, the fourth-moment sums (``MEAS_MOM4``), the literal
         sums over accepted collisions (``MEAS_LITERAL``).  The dynamics (which
@@ -205,11 +388,7 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
     do_z = (flags & MEAS_ZETA) != 0
     do_m4 = (flags & MEAS_MOM4) != 0
     do_lit = (flags & MEAS_LITERAL) != 0
-    clip = 0.0
-    s0 = rng[0]
-    s1 = rng[1]
-    s2 = rng[2]
-    s3 = rng[3]
+    s0, s1, s2, s3 = rng[0], rng[1], rng[2], rng[3]
     il = 1.0 / lam
     bk = np.empty(BATCH, dtype=np.int64)
     bl = np.empty(BATCH, dtype=np.int64)
@@ -217,84 +396,31 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
     by = np.empty(BATCH)
     bz = np.empty(BATCH)
     bu = np.empty(BATCH)
-    touch = 0.0
-    ndraw_tot = 0
-    ncoll_tot = 0
-    nbound = 0
-    d2 = 0.0
-    d2rb = 0.0
-    rb0 = 0.0
-    rb1 = 0.0
-    rb2 = 0.0
-    rb3 = 0.0
-    rb4 = 0.0
-    rb5 = 0.0
+    ndraw_tot = ncoll_tot = nbound = 0
+    touch = clip = d2 = d2rb = 0.0
+    rb0 = rb1 = rb2 = rb3 = rb4 = rb5 = 0.0
     for i in range(s):
         oi = off[i]
         ni = off[i + 1] - oi
         for j in range(s):
             oj = off[j]
             same = i == j
-            nl = off[j + 1] - oj
-            if same:
-                nl -= 1
+            nl = off[j + 1] - oj - (1 if same else 0)
             shift = a * pair[i, j, PR_ELL]
-            muji = pair[i, j, PR_MUJI]
-            muij = pair[i, j, PR_MUIJ]
             opa = pair[i, j, PR_OPA]
             diss = pair[i, j, PR_DISS]
             tfac = pair[i, j, PR_MRED] * pair[i, j, PR_ELL] * opa
             gm = wmax[i, j] * sqrt_t
             igm = 1.0 / gm
-            # (1/2) N_i omega_max dt candidates = (1/4) N_i omega_max dt draws
-            x = 0.25 * ni * pair[i, j, PR_RATE] * gm * dt + carry[i, j]
-            nd = int(x)
-            carry[i, j] = x - nd
+            nd = pair_draws(pair, carry, i, j, ni, gm, dt)
             ndraw_tot += nd
-            uni = np.uint64(ni)
-            unl = np.uint64(nl)
             base = 0
             while base < nd:
                 nb = min(BATCH, nd - base)
                 base += nb
                 # pass 1: random numbers of the batch, first touch of the particles
-                for b in range(nb):
-                    # both particle indices from one 64-bit word: top and bottom 32 bits,
-                    # scaled by multiply-shift (Lemire); non-uniformity <= N/2**32 (< 1e-4)
-                    r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
-                    kk = np.int64(((r >> _U32) * uni) >> _U32)
-                    ll = np.int64(((r & _LO32) * unl) >> _U32)
-                    if same and ll >= kk:
-                        ll += 1
-                    k = oi + kk
-                    l = oj + ll
-                    # random axis: a point (u1, u2) uniform in the unit disk by rejection, two
-                    # 32-bit uniforms per word (resolution 2**-32 on the axis components)
-                    while True:
-                        r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
-                        u1 = (np.float64(r >> _U32) + 0.5) * INV31 - 1.0
-                        u2 = (np.float64(r & _LO32) + 0.5) * INV31 - 1.0
-                        q = u1 * u1 + u2 * u2
-                        if q < 1.0:
-                            break
-                    if planar:
-                        # uniform on the circle: the doubled polar angle of (u1, u2), (cos 2t, sin 2t);
-                        # q > 0 always (u1, u2 are odd multiples of 2**-32)
-                        iq = 1.0 / q
-                        bx[b] = (u1 * u1 - u2 * u2) * iq
-                        by[b] = 2.0 * u1 * u2 * iq
-                        bz[b] = 0.0
-                    else:
-                        # uniform on the sphere (Marsaglia 1972)
-                        f = 2.0 * np.sqrt(1.0 - q)
-                        bx[b] = u1 * f
-                        by[b] = u2 * f
-                        bz[b] = 1.0 - 2.0 * q
-                    r, s0, s1, s2, s3 = xo_next(s0, s1, s2, s3)
-                    bk[b] = k
-                    bl[b] = l
-                    bu[b] = to_unit(r)
-                    touch += U[k, 0] + U[l, 0]
+                touch, s0, s1, s2, s3 = draw_candidates(U, nb, oi, oj, np.uint64(ni), np.uint64(nl), same, planar,
+                                                        s0, s1, s2, s3, bk, bl, bx, by, bz, bu, touch)
                 # pass 2: the candidates in order, with the current velocities
                 for b in range(nb):
                     k = bk[b]
@@ -302,93 +428,31 @@ def collide(U, off, pair, lam, gam, a, dt, sqrt_t, carry, wmax, sums, rng, acc, 
                     ex = bx[b]
                     ey = by[b]
                     ez = bz[b]
-                    ukx = U[k, 0]
-                    uky = U[k, 1]
-                    ukz = U[k, 2]
-                    ulx = U[l, 0]
-                    uly = U[l, 1]
-                    ulz = U[l, 2]
-                    dux = ukx - ulx
-                    duy = uky - uly
-                    duz = ukz - ulz
-                    # c.sigma with c = V_k - V_l, and the shift: g(+-s).(+-s) = +-c.s - a sigma_ij s_x s_y
-                    cs = lam * ((dux - gam * duy) * ex + duy * ey + duz * ez)
-                    sh = shift * ex * ey
-                    gp = max(cs - sh, 0.0)
-                    gn = max(-cs - sh, 0.0)
+                    gp, gn = approach_speeds(U, k, l, ex, ey, ez, lam, gam, shift)
                     pp = gp * igm
                     pn = gn * igm
                     # Rao-Blackwellised transfer and dissipation: sum of p times what acceptance gives
                     if do_pc:
                         w = tfac * (min(pp, 1.0) * gp + min(pn, 1.0) * gn)
-                        rb0 += w * ex * ex
-                        rb1 += w * ey * ey
-                        rb2 += w * ez * ez
-                        rb3 += w * ex * ey
-                        rb4 += w * ex * ez
-                        rb5 += w * ey * ez
+                        rb0, rb1, rb2, rb3, rb4, rb5 = rao_blackwell_transfer(w, ex, ey, ez, rb0, rb1, rb2, rb3, rb4, rb5)
                     if do_z:
-                        d2rb += diss * (min(pp, 1.0) * gp * gp + min(pn, 1.0) * gn * gn)
-                    u = bu[b]
-                    if u >= pp + pn:
+                        d2rb += rao_blackwell_dissipation(diss, pp, pn, gp, gn)
+                    gsel, sg = accepted_candidate(bu[b], pp, pn, gp, gn)
+                    if sg == 0.0:
                         continue
-                    if u < pp:
-                        gsel = gp
-                        sg = 1.0
-                    else:
-                        gsel = gn
-                        sg = -1.0
                     if gsel > gm:  # omega_kl > omega_max: raise the bound (Section V)
                         clip += gsel * igm - 1.0
                         gm = gsel
                         igm = 1.0 / gm
                         wmax[i, j] = gm / sqrt_t
                         nbound += 1
-                    # accepted: scattering rules (67)-(68) along sg*sigma, applied through S^-1
                     ncoll_tot += 1
-                    jmp = sg * opa * gsel
-                    wx = il * (ex + gam * ey)
-                    wy = il * ey
-                    wz = il * ez
-                    ck = muji * jmp
-                    cl = muij * jmp
-                    nkx = ukx - ck * wx
-                    nky = uky - ck * wy
-                    nkz = ukz - ck * wz
-                    nlx = ulx + cl * wx
-                    nly = uly + cl * wy
-                    nlz = ulz + cl * wz
-                    U[k, 0] = nkx
-                    U[k, 1] = nky
-                    U[k, 2] = nkz
-                    U[l, 0] = nlx
-                    U[l, 1] = nly
-                    U[l, 2] = nlz
-                    if do_m4:
-                        add_particle(sums, i, ukx, uky, ukz, -1.0)
-                        add_particle(sums, i, nkx, nky, nkz, 1.0)
-                        add_particle(sums, j, ulx, uly, ulz, -1.0)
-                        add_particle(sums, j, nlx, nly, nlz, 1.0)
-                    else:
-                        add_particle2(sums, i, ukx, uky, ukz, -1.0)
-                        add_particle2(sums, i, nkx, nky, nkz, 1.0)
-                        add_particle2(sums, j, ulx, uly, ulz, -1.0)
-                        add_particle2(sums, j, nlx, nly, nlz, 1.0)
-                    # literal (70): this collision's transfer (sigma sigma is even in sg)
+                    scatter(U, sums, pair, i, j, k, l, ex, ey, ez, sg, gsel, il, gam, do_m4)
                     if do_lit:
-                        t = tfac * gsel
-                        acc[A_PC70 + 0] += t * ex * ex
-                        acc[A_PC70 + 1] += t * ey * ey
-                        acc[A_PC70 + 2] += t * ez * ez
-                        acc[A_PC70 + 3] += t * ex * ey
-                        acc[A_PC70 + 4] += t * ex * ez
-                        acc[A_PC70 + 5] += t * ey * ez
+                        literal_transfer(acc, tfac * gsel, ex, ey, ez)
                     # dissipation (the thermostat restores it: always needed)
                     d2 += diss * gsel * gsel
-    rng[0] = s0
-    rng[1] = s1
-    rng[2] = s2
-    rng[3] = s3
+    rng[0], rng[1], rng[2], rng[3] = s0, s1, s2, s3
     acc[A_PC + 0] += rb0
     acc[A_PC + 1] += rb1
     acc[A_PC + 2] += rb2

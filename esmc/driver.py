@@ -26,7 +26,8 @@ import numpy as np
 from . import _numba
 from . import checkpoint as _ckpt
 from . import defaults as _defaults
-from .advance import IS_NBOUND, IS_NCAND, IS_NCOLL, IS_STEP, advance
+from .advance import advance
+from .layout import IS_NBOUND, IS_NCAND, IS_NCOLL, IS_STEP
 from .planner import DEFAULTS, check_memory, number, plan, threads_arg
 from .rates import WARN_COLLISIONS_PER_STEP, candidates_per_step, check_time_step, measured_fraction
 from .result import SimulationResult, assemble, jsonable, window_averages
@@ -136,7 +137,7 @@ def _deferred_signals():
 
 
 @contextlib.contextmanager
-def _signals_ignored():
+def signals_ignored():
     """Block SIGINT/SIGTERM while the final checkpoint is written (main thread only)."""
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -151,12 +152,12 @@ def _signals_ignored():
 
 
 # --------------------------------------------------------------- the loop
-def _configs(system, params, shears, run):
+def replica_configs(system, params, shears, run):
     """The kernel constants of each replica (:func:`esmc.state.make_config`), shape (R, NCF)."""
     return np.stack([make_config(system, float(a), params["h"], params["thermostat"], run.flags) for a in shears])
 
 
-def _run_kernel(system, cfg, state, run, nsteps):
+def run_kernel(system, cfg, state, run, nsteps):
     """Advance every replica of ``state`` by up to ``nsteps`` steps (not past ``run.total_steps``)."""
     with _numba.dynamic_schedule():
         advance(
@@ -210,7 +211,7 @@ def _execute(system, params, run, cfg, state, *, threads, progress, checkpoint, 
                     noted.raise_if_noted()
                     done = int(state.ist[:, IS_STEP].min())
                     t0 = time.perf_counter()
-                    _run_kernel(system, cfg, state, run, chunk)
+                    run_kernel(system, cfg, state, run, chunk)
                     el = time.perf_counter() - t0
                     noted.raise_if_noted()
                     now = int(state.ist[:, IS_STEP].min())
@@ -238,7 +239,7 @@ def _execute(system, params, run, cfg, state, *, threads, progress, checkpoint, 
                         last_save = time.perf_counter()
         except (KeyboardInterrupt, _Terminate) as exc:
             bar.close()
-            with _signals_ignored():
+            with signals_ignored():
                 save()
             done = int(state.ist[:, IS_STEP].min())
             where = f"; state saved to {checkpoint}" if checkpoint else " (no checkpoint file)"
@@ -252,7 +253,7 @@ def _execute(system, params, run, cfg, state, *, threads, progress, checkpoint, 
     if checkpoint is not None:
         # the finished state, so that nothing is lost if the process dies while
         # the results are assembled or written; removed afterwards unless kept
-        with _signals_ignored():
+        with signals_ignored():
             save()
     return seen
 
@@ -393,7 +394,7 @@ def simulate(
         checkpoint = _ckpt.default_checkpoint_path(params)
     if checkpoint is not None:
         checkpoint = os.fspath(checkpoint)
-    cfg = _configs(system, params, shears, run)
+    cfg = replica_configs(system, params, shears, run)
 
     state = None
     wall_before = 0.0
@@ -459,7 +460,7 @@ def simulate_block(mixture, *, block, particles=DEFAULTS["particles"], replicas=
     )
     a, b = _block_range(block, params["replicas"])
     check_memory(system, b - a, run.nbins)
-    cfg = _configs(system, params, shears[a:b], run)
+    cfg = replica_configs(system, params, shears[a:b], run)
     state = new_state(system, b - a, params["seed"], run.nbins, first_replica=a)
     seen = _execute(system, params, run, cfg, state, threads=threads, progress=False, checkpoint=None,
                     checkpoint_every=0.0, wall_before=0.0)

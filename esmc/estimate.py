@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .measure import (
+from .layout import (
     S_ASTAR,
     S_CLIP,
     S_NBOUND,
@@ -91,7 +91,7 @@ def bin_means(series: np.ndarray):
     Parameters
     ----------
     series : ndarray (R, nbins, nq)
-        Accumulated sums (``esmc.measure.S_*`` layout).
+        Accumulated sums (``S_*`` layout of :mod:`esmc.layout`).
 
     Returns
     -------

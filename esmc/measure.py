@@ -30,46 +30,10 @@ contraction with :math:`S`, at a cost independent of the number of particles.
 from __future__ import annotations
 
 from ._numba import jit
+from .layout import M_XX, M_XY, M_XZ, M_YY, M_YZ, M_ZZ, NSUM, P_X, P_Y, P_Z, Q_0, Q_1, Q_2, Q_3, Q_4
 
-# ---- layout of the per-species sums ------------------------------------
-M_XX, M_YY, M_ZZ, M_XY, M_XZ, M_YZ = 0, 1, 2, 3, 4, 5
-Q_0, Q_1, Q_2, Q_3, Q_4 = 6, 7, 8, 9, 10
-P_X, P_Y, P_Z = 11, 12, 13
-NSUM = 14
-
-# ---- layout of a time-series bin (per replica) --------------------------
-# Each entry except S_NU is the sum over the steps of the bin of a per-step
-# value; divide by the number of steps in the bin (column NSTEPS).
-S_NU = 0  # nu-time  s = int nu dt  at the end of the bin [-] (assigned, not summed)
-S_NSTEPS = 1  # steps accumulated in the bin
-S_ASTAR = 2  # reduced shear rate a* = a/nu(T) [-]
-S_PK = 3  # 6 entries: kinetic pressure tensor (69) / nT, order xx yy zz xy xz yz [-]
-S_PC = 9  # 6 entries: collisional transfer (70) / nT, Rao-Blackwellised estimator [-]
-S_PC70 = 15  # 6 entries: collisional transfer (70) / nT, literal sum over accepted collisions [-]
-S_ZETA = 21  # zeta* = zeta/nu from the dissipation, Rao-Blackwellised (eq. (23)) [-]
-S_ZETA_ACC = 22  # zeta* from the energy actually dissipated in accepted collisions [-]
-S_NCAND = 23  # collision candidates in the step
-S_NCOLL = 24  # accepted collisions in the step
-S_LNT = 25  # ln(T/T(0)) [-]
-S_NBOUND = 26  # raises of a bound omega_max in the step (see esmc.collide)
-S_CLIP = 27  # acceptance probability lost to too-low bounds in the step: sum of (omega/omega_max - 1) [-]
-S_SPECIES = 28  # then s entries gamma_i = T_i/T, then s entries q_i = m_i^2 <V^4>_i/(d(d+2) T^2) (d = 3: 15)
-# The fourth cumulant (43) is c_i = 2(<q_i>/<gamma_i>^2 - 1) from averages of q_i and gamma_i
-# (esmc.estimate): a ratio of averages, not an average of per-step ratios, which would carry
-# a bias of -4/(3 N_i + 2) (Maxwellian, N_i particles of species i).
-
-#: Diagnostics switches (bit mask ``CF_MEAS`` of :mod:`esmc.advance`): what the collision
-#: stage and the per-step measurement compute besides what the dynamics needs.
-MEAS_PC = 1  # Rao-Blackwellised collisional transfer (70), every candidate: P^c (eta*, p*)
-MEAS_ZETA = 2  # Rao-Blackwellised dissipation, every candidate: zeta* (23)
-MEAS_MOM4 = 4  # fourth-moment sums, every accepted collision: c_i (43)
-MEAS_LITERAL = 8  # literal (70) and dissipation sums over accepted collisions (checks)
-MEAS_ALL = MEAS_PC | MEAS_ZETA | MEAS_MOM4 | MEAS_LITERAL
-
-
-def n_series(s: int) -> int:
-    """Number of entries of a time-series bin for ``s`` species."""
-    return S_SPECIES + 2 * s
+# The layout of the sums (indices 0-13 above), of the time-series bins (``S_*``) and the
+# diagnostics bits (``MEAS_*``) is in :mod:`esmc.layout`.
 
 
 @jit

@@ -20,7 +20,7 @@ import numpy as np
 from . import _numba
 from . import defaults as _defaults
 from .estimate import ESTIMATORS, resolve_estimator, window_mask
-from .measure import MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA
+from .layout import MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA
 from .rates import AUTO_COLLISIONS_PER_STEP, MAX_COLLISIONS_PER_STEP, check_time_step, collision_fractions
 from .rates import relaxation_times, stationary_gamma
 from .state import EsmcWarning, System, build_system, mixture_dimension
@@ -364,7 +364,7 @@ def _warn_window(system, window, burn_in, tau_max, slow, transient):
 # --------------------------------------------------------------- memory
 def state_bytes(system: System, replicas, nbins) -> int:
     """Memory of the state of ``replicas`` replicas [bytes] (velocities and time series dominate)."""
-    from .measure import NSUM, n_series
+    from .layout import NSUM, n_series
 
     s = system.s
     per = system.N * 3 * 8 + nbins * n_series(s) * 8 + s * (NSUM + 2 * s) * 8 + 128

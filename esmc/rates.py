@@ -17,8 +17,7 @@ import warnings
 
 import numpy as np
 
-from .advance import ST_GAM, ST_LAM
-from .collide import PR_MUIJ, PR_MUJI, PR_RATE, PR_W0
+from .layout import PR_MUIJ, PR_MUJI, PR_RATE, PR_W0, ST_GAM, ST_LAM
 from .measure import species_v2
 from .state import EsmcWarning, System
 

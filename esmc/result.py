@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 
 from . import defaults as _defaults
-from .advance import IS_NBOUND, IS_NCAND, IS_NCOLL
+from .layout import IS_NBOUND, IS_NCAND, IS_NCOLL
 from .estimate import eta_estimate, fit_a2, mean_stderr, replica_averages, timeseries, window_mask
 from .planner import DIAGNOSTICS, mixture_params
 from .state import EsmcWarning, build_system

@@ -37,10 +37,11 @@ from granvisc.mixture import DIMENSIONS, unit_ball_volume
 
 from . import collide as _collide
 from ._numba import pjit, prange
-from .advance import CF_A, CF_CREB, CF_DIM, CF_GREB, CF_H, CF_LREB, CF_MEAS, CF_NTOT, CF_NUC, CF_T0, CF_THERMO, NCF
-from .advance import IS_STEP, NIST, NST, ST_LAM
-from .collide import NPAIR, PR_DISS, PR_ELL, PR_MRED, PR_MUIJ, PR_MUJI, PR_OPA, PR_RATE, PR_W0
-from .measure import MEAS_ALL, NSUM, n_series, recompute_sums
+from .layout import CF_A, CF_CREB, CF_DIM, CF_GREB, CF_H, CF_LREB, CF_MEAS, CF_NTOT, CF_NUC, CF_T0, CF_THERMO, NCF
+from .layout import IS_STEP, NIST, NST, ST_LAM
+from .layout import NPAIR, PR_DISS, PR_ELL, PR_MRED, PR_MUIJ, PR_MUJI, PR_OPA, PR_RATE, PR_W0
+from .layout import MEAS_ALL, NSUM, n_series
+from .measure import recompute_sums
 from .rng import normal_pair, seed_state
 
 __all__ = ["EsmcWarning", "System", "State", "build_system", "new_state", "particle_counts", "DIMENSIONS",

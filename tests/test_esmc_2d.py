@@ -36,8 +36,8 @@ import pytest
 
 import granvisc
 import esmc
-from esmc.collide import A_NCOLL, NACC, PR_MUJI, PR_RATE, collide
-from esmc.measure import MEAS_ALL
+from esmc.collide import collide
+from esmc.layout import A_NCOLL, MEAS_ALL, NACC, PR_MUJI, PR_RATE
 from esmc.state import EsmcWarning, build_system, new_state
 
 pytestmark = [pytest.mark.esmc, pytest.mark.numba]

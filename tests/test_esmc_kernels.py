@@ -14,7 +14,8 @@ import pytest
 import granvisc
 from esmc import rng as R
 from esmc import measure as M
-from esmc.advance import IS_NCOLL, ST_GAM, ST_LAM, advance
+from esmc.advance import advance
+from esmc.layout import IS_NCOLL, NSUM, ST_GAM, ST_LAM
 from esmc.api import plan, simulate
 from esmc.state import make_config, new_state
 
@@ -99,7 +100,7 @@ def test_moment_contractions_match_direct_sums():
     rng = np.random.default_rng(0)
     U = rng.normal(size=(500, 3)) * [1.0, 2.0, 0.5]
     off = np.array([0, 200, 500])
-    sums = np.zeros((2, M.NSUM))
+    sums = np.zeros((2, NSUM))
     M.recompute_sums(U, off, sums)
     lam, gam = 1.3, -0.7
     V = lam * np.stack([U[:, 0] - gam * U[:, 1], U[:, 1], U[:, 2]], axis=1)

@@ -68,7 +68,7 @@ def test_measured_collision_fraction_follows_the_partial_temperatures():
                                             burn_in=5.0, h=3e-3, estimator="plateau", thermostat=True)
     state = S.new_state(system, 2, 1, layout["nbins"])
     # a fresh Maxwellian: the equilibrium estimate, up to the sampling of T_i from 2000 particles
-    assert A._measured_fraction(system, state, 3e-3) == pytest.approx(A.collision_fractions(system, 3e-3).max(),
+    assert A.measured_fraction(system, state, 3e-3) == pytest.approx(A.collision_fractions(system, 3e-3).max(),
                                                                       rel=0.02)
     state.U[:, : system.counts[0]] *= 3.0  # species 0 nine times hotter
     T_i = system.masses * np.array([np.mean(np.sum(state.U[0, system.off[i]:system.off[i + 1]] ** 2, axis=1)) / 3
@@ -79,7 +79,7 @@ def test_measured_collision_fraction_follows_the_partial_temperatures():
     for r in range(2):
         recompute_sums(state.U[r], system.off, state.sums[r])
     want = A.collision_fractions(system, 3e-3, T_i / T).max()
-    assert A._measured_fraction(system, state, 3e-3) == pytest.approx(want, rel=0.02)
+    assert A.measured_fraction(system, state, 3e-3) == pytest.approx(want, rel=0.02)
 
 
 def test_a_time_step_that_becomes_too_large_during_the_run_is_stopped(monkeypatch):
@@ -182,8 +182,8 @@ def test_only_the_asked_diagnostics_are_measured_and_the_dynamics_is_unchanged()
 def test_dilute_runs_skip_the_collisional_transfer_with_the_same_numbers():
     mix = granvisc.Mixture(masses=[1.0], phi=0.0, alpha=0.9)
     system = S.build_system(mix, 500)
-    names, flags = A._measure_flags(None, system)
-    from esmc.measure import MEAS_PC
+    names, flags = A.measure_flags(None, system)
+    from esmc.layout import MEAS_PC
 
     assert "eta" in names and not flags & MEAS_PC  # P^c = 0 exactly at phi = 0: not computed
     r = esmc.simulate(mix, particles=500, replicas=2, duration=20.0, theory=False)
