@@ -28,7 +28,7 @@ import numpy as np
 
 import granvisc
 from esmc import _numba
-from esmc.api import _configs, _run_kernel, plan
+from esmc.api import plan, replica_configs, run_kernel
 from esmc.state import new_state
 
 FIG5 = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.8)
@@ -46,9 +46,9 @@ def setup(N, R, shear, measure):
     mix = granvisc.Mixture(**FIG5)
     system, params, shears, layout = plan(mix, particles=N, replicas=R, seed=1, shear=shear, duration=1e4,
                                           burn_in=5.0, h=3e-3, estimator="plateau", thermostat=True, measure=measure)
-    cfg = _configs(system, params, shears, layout)
+    cfg = replica_configs(system, params, shears, layout)
     state = new_state(system, R, 1, layout["nbins"])
-    _run_kernel(system, cfg, state, layout, 200)  # compile, warm up, leave the Maxwellian start
+    run_kernel(system, cfg, state, layout, 200)  # compile, warm up, leave the Maxwellian start
     return system, cfg, state, layout
 
 
@@ -71,7 +71,7 @@ def main():
             for name, _ in CASES:
                 system, cfg, state, layout = runs[name]
                 t0 = time.perf_counter()
-                _run_kernel(system, cfg, state, layout, args.steps)
+                run_kernel(system, cfg, state, layout, args.steps)
                 times[name].append((time.perf_counter() - t0) / args.steps)
         base = np.median(times[CASES[0][0]])
         print(f"{label}")

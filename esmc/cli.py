@@ -78,7 +78,7 @@ def build_parser() -> argparse.ArgumentParser:
     # main() has installed its Ctrl-C/SIGTERM handling (an early interrupt is then one line)
     from granvisc.cli_args import add_mixture_args
 
-    from .defaults import CHECKPOINT_EVERY, MAX_STEPS, MIXTURE, MIXTURE_LABEL, RUN
+    from .defaults import CHECKPOINT_DIR, CHECKPOINT_EVERY, CHECKPOINT_SUFFIX, MAX_STEPS, MIXTURE, MIXTURE_LABEL, RUN
     from .estimate import ESTIMATORS
 
     p = argparse.ArgumentParser(prog="esmc", description="Enskog simulation Monte Carlo of uniform shear flow (granular mixtures)")
@@ -118,7 +118,9 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     o.add_argument("--out", default=None, help="write results and time series to this .npz")
     o.add_argument("--checkpoint", default=None,
-                   help="checkpoint file (default: OUT with .ckpt.npz, or .esmc_checkpoints/run-<hash>.ckpt.npz)")
+                   help=f"checkpoint file (default: next to --out, OUT without .npz and with {CHECKPOINT_SUFFIX}; "
+                        f"without --out, {CHECKPOINT_DIR}/run-<hash of the parameters>{CHECKPOINT_SUFFIX} in the "
+                        "working directory)")
     o.add_argument("--checkpoint-every", type=float, default=CHECKPOINT_EVERY,
                    help="seconds between checkpoints (default %(default)g)")
     o.add_argument("--resume", action="store_true", help="continue from the checkpoint if there is one")
@@ -356,8 +358,7 @@ def _checkpoint_path(args, kwargs, mix):
     if args.checkpoint is not None:
         return args.checkpoint
     if args.out is not None:
-        base = args.out[:-4] if args.out.endswith(".npz") else args.out
-        return base + ".ckpt.npz"
+        return _sim.default_checkpoint_path(out=args.out)
     plan_kw = {k: kwargs[k] for k in ("particles", "replicas", "seed", "shear", "duration", "burn_in", "h",
                                       "estimator", "measure", "max_steps")}
     with warnings.catch_warnings():
@@ -432,7 +433,7 @@ def _run_locked(args, mix, kwargs, ckpt, threads, progress) -> int:
         )
         text = json.dumps(res.to_dict(), sort_keys=True) if args.json else _report(res)
         if args.out is not None:
-            with _sim._signals_ignored():  # a signal now would only lose the finished work's output
+            with _sim.signals_ignored():  # a signal now would only lose the finished work's output
                 save_npz(args.out, res)
     except SimulationInterrupted as exc:
         print(f"esmc: {exc}; rerun the same command with --resume to continue", file=sys.stderr)
@@ -450,7 +451,7 @@ def _run_locked(args, mix, kwargs, ckpt, threads, progress) -> int:
         with contextlib.suppress(OSError):
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - so that the interpreter's final flush is quiet
         return 2
-    with _sim._signals_ignored():
+    with _sim.signals_ignored():
         if not args.keep_checkpoint:
             _ckpt.remove(ckpt)
         _STATE["finished"] = True  # a signal from here on finds the work done

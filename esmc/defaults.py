@@ -24,7 +24,7 @@ Why these values (measured: ``benchmarks/bench_esmc_coverage.py``, ``benchmarks/
 
 from __future__ import annotations
 
-__all__ = ["RUN", "MAX_STEPS", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL", "SWEEP_SEED", "SWEEP_OUT",
+__all__ = ["RUN", "MAX_STEPS", "CHECKPOINT_SUFFIX", "CHECKPOINT_DIR", "CHECKPOINT_EVERY", "BINS", "CONFIDENCE", "MIXTURE", "MIXTURE_LABEL", "SWEEP_SEED", "SWEEP_OUT",
            "RESULTS_SUFFIX"]
 
 try:  # the mixture shared with granvisc (granvisc.defaults), named after its figure
@@ -51,6 +51,13 @@ RUN = dict(
 #: Most steps a run may plan (``max_steps=`` of :func:`esmc.simulate`, ``--max-steps``): duration / h above
 #: this is refused with the valid range of h.  A paper-size run is ~2e4 steps, a long dense one ~2e6.
 MAX_STEPS = 10_000_000
+#: The checkpoint of a run with an output file (``esmc run --out OUT`` without ``--checkpoint``) is next to
+#: OUT, in OUT's folder: OUT's name without ``.npz``, then this suffix (``res/a.npz`` -> ``res/a.ckpt.npz``).
+CHECKPOINT_SUFFIX = ".ckpt.npz"
+#: The checkpoint of a run without an output file (``esmc run`` without ``--out``,
+#: ``simulate(checkpoint="auto")``) is in this folder of the working directory:
+#: ``run-<hash of the run's parameters>`` then :data:`CHECKPOINT_SUFFIX`.
+CHECKPOINT_DIR = ".esmc_checkpoints"
 #: Seconds between checkpoints (``checkpoint_every=``, ``--checkpoint-every``).
 CHECKPOINT_EVERY = 60.0
 #: Time-series bins of a run.

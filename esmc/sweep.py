@@ -194,7 +194,7 @@ def _mixture(mix_kw):
 
 def point_key(mixture, sim: dict) -> str:
     """Hash of what a point's result depends on: the mixture (with its chi_ij), the settings, esmc's version."""
-    return _keys.key_of({"kind": "esmc-point", "esmc": _api.VERSION, "mixture": _api._mixture_params(mixture),
+    return _keys.key_of({"kind": "esmc-point", "esmc": _api.VERSION, "mixture": _api.mixture_params(mixture),
                            "settings": sim})
 
 

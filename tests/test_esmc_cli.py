@@ -163,7 +163,7 @@ def test_api_interrupt_saves_and_resumes_in_process(tmp_path, monkeypatch):
     mix = granvisc.Mixture(masses=[1.0, 2.0], phi=0.15, alpha=0.7)
     kw = dict(particles=800, replicas=3, seed=5, shear=0.1, duration=30.0, theory=False)
     ref = esmc.simulate(mix, **kw)
-    real = S._run_kernel
+    real = S.run_kernel
     calls = {"n": 0}
 
     def flaky(*a, **k):
@@ -173,12 +173,12 @@ def test_api_interrupt_saves_and_resumes_in_process(tmp_path, monkeypatch):
         return real(*a, **k)
 
     ckpt = str(tmp_path / "api.ckpt.npz")
-    monkeypatch.setattr(S, "_run_kernel", flaky)
+    monkeypatch.setattr(S, "run_kernel", flaky)
     monkeypatch.setattr(S, "CHUNK_SECONDS", 0.01)
     with pytest.raises(esmc.SimulationInterrupted) as info:
         esmc.simulate(mix, checkpoint=ckpt, **kw)
     assert info.value.checkpoint == ckpt and 0 < info.value.steps_done < info.value.total_steps
-    monkeypatch.setattr(S, "_run_kernel", real)
+    monkeypatch.setattr(S, "run_kernel", real)
     res = esmc.simulate(mix, checkpoint=ckpt, resume=True, **kw)
     assert res.eta == ref.eta and res.collisions == ref.collisions
     assert np.array_equal(res.series["pxy_kinetic"], ref.series["pxy_kinetic"])

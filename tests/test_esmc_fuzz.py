@@ -216,7 +216,7 @@ def test_fuzz_sweep_spec_files(text, tmp_path):  # 19 cases
 def ckpt_bytes(tmp_path_factory):
     """A real checkpoint of an unfinished run of MIX x KW (kept by an interrupt after two kernel calls)."""
     path = str(tmp_path_factory.mktemp("ck") / "c.ckpt.npz")
-    real = D._run_kernel
+    real = D.run_kernel
     calls = {"n": 0}
 
     def flaky(*a, **k):
@@ -225,13 +225,13 @@ def ckpt_bytes(tmp_path_factory):
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    D._run_kernel, old_chunk = flaky, D.CHUNK_SECONDS
+    D.run_kernel, old_chunk = flaky, D.CHUNK_SECONDS
     D.CHUNK_SECONDS = 0.001
     try:
         with pytest.raises(esmc.SimulationInterrupted):
             esmc.simulate(MIX, checkpoint=path, **KW)
     finally:
-        D._run_kernel, D.CHUNK_SECONDS = real, old_chunk
+        D.run_kernel, D.CHUNK_SECONDS = real, old_chunk
     with open(path, "rb") as fh:
         return fh.read()
 

@@ -102,7 +102,7 @@ def test_item3_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, c
 
 def test_item3_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    real = D._run_kernel
+    real = D.run_kernel
     calls = {"n": 0}
 
     def flaky(*a, **k):
@@ -111,18 +111,47 @@ def test_item3_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_pat
             raise KeyboardInterrupt
         return real(*a, **k)
 
-    monkeypatch.setattr(D, "_run_kernel", flaky)
+    monkeypatch.setattr(D, "run_kernel", flaky)
     monkeypatch.setattr(D, "CHUNK_SECONDS", 0.001)
     assert cli.main(["run", *TINY]) == 130
     err = capsys.readouterr().err
     assert "--resume" in _one_error_line(err)
     kept = list((tmp_path / ".esmc_checkpoints").glob("*.ckpt.npz"))
     assert len(kept) == 1
-    monkeypatch.setattr(D, "_run_kernel", real)
+    monkeypatch.setattr(D, "run_kernel", real)
     assert cli.main(["run", *TINY]) == 2  # not silently restarted
     assert "--resume" in _one_error_line(capsys.readouterr().err)
     assert cli.main(["run", *TINY, "--resume"]) == 0
     assert not (tmp_path / ".esmc_checkpoints").exists()  # emptied and removed
+
+
+def test_default_checkpoint_of_a_run_with_out_is_next_to_out_not_in_the_working_directory(tmp_path, monkeypatch,
+                                                                                          capsys):
+    """``esmc run --out DIR/r.npz`` run from elsewhere checkpoints to ``DIR/r.ckpt.npz`` (esmc.defaults)."""
+    work, outdir = tmp_path / "work", tmp_path / "results"
+    work.mkdir()
+    outdir.mkdir()
+    monkeypatch.chdir(work)
+    real = D.run_kernel
+    calls = {"n": 0}
+
+    def flaky(*a, **k):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+        return real(*a, **k)
+
+    monkeypatch.setattr(D, "run_kernel", flaky)
+    monkeypatch.setattr(D, "CHUNK_SECONDS", 0.001)
+    out = str(outdir / "r.npz")
+    assert cli.main(["run", *TINY, "--out", "../results/r.npz"]) == 130
+    capsys.readouterr()
+    assert sorted(os.listdir(outdir)) == ["r" + esmc.defaults.CHECKPOINT_SUFFIX]
+    assert os.listdir(work) == []  # nothing in the working directory
+    assert C.default_checkpoint_path(out=out) == str(outdir / "r.ckpt.npz")
+    monkeypatch.setattr(D, "run_kernel", real)
+    assert cli.main(["run", *TINY, "--out", out, "--resume"]) == 0
+    assert sorted(os.listdir(outdir)) == ["r.npz"]
 
 
 def test_item3_two_writers_on_one_output_are_refused(tmp_path, capsys):
