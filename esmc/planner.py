@@ -181,8 +181,11 @@ def measure_flags(measure, system):
     if measure is None or (isinstance(measure, str) and measure == "all"):
         names = tuple(DIAGNOSTICS)
     else:
+        if not isinstance(measure, (str, list, tuple)):
+            raise ValueError(f"measure must name diagnostics among {', '.join(DIAGNOSTICS)} (a name, a list of "
+                             f"names, or 'all'); got {measure!r}")
         names = (measure,) if isinstance(measure, str) else tuple(measure)
-        bad = [n for n in names if n not in DIAGNOSTICS]
+        bad = [n for n in names if not isinstance(n, str) or n not in DIAGNOSTICS]
         if bad or not names:
             raise ValueError(f"measure must name diagnostics among {', '.join(DIAGNOSTICS)} (or 'all'); got {measure!r}")
         names = tuple(n for n in DIAGNOSTICS if n in names)

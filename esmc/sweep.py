@@ -16,7 +16,7 @@ Seeds.  Each point's seed is :func:`derive_seed` of the sweep seed and the
 point's key (mixture and settings), so a point gets the same numbers in any
 sweep that contains it, on any backend.
 
-Specification (TOML, :data:`SPEC`: that of :mod:`granvisc.sweep` for ``[mixture]``,
+Specification (TOML, :data:`SPEC`: that of :mod:`runkit.sweepspec` for ``[mixture]``,
 ``[grid]``, ``[[points]]`` and ``[run]``, with the table ``[esmc]``)::
 
     seed = 1
@@ -57,11 +57,14 @@ import warnings
 
 import numpy as np
 
+import granvisc
 from granvisc import defaults as _gdefaults
-from granvisc import sweep as _gsweep
-from granvisc.sweep import ResultStore, SpecError, write_table
 from runkit import keys as _keys
+from runkit import store as _store
+from runkit import sweepspec as _spec
+from runkit import tables as _tables
 from runkit import tasks as _tasks
+from runkit.sweepspec import SpecError
 
 from . import api as _api
 from . import defaults as _defaults
@@ -86,16 +89,35 @@ DEFAULT_SETTINGS = dict(
 #: The ``[esmc]`` table may also hold these (how the sweep runs, not what a point is).
 SWEEP_OPTIONS = ("replicas_per_task", "theory")
 #: Parameters a sweep may vary (``--param``, ``[grid]``): the binary shorthand, phi, alpha and per-point settings.
-SWEEPABLE = _gsweep.SHORTHAND + ("shear", "particles", "duration", "replicas", "burn_in", "h")
-#: The specification format of ``esmc sweep``: :data:`granvisc.sweep.SPEC` with the ``[esmc]`` table.
-SPEC = _gsweep.SPEC.extended("esmc", before="run")
+SWEEPABLE = _spec.SHORTHAND + ("shear", "particles", "duration", "replicas", "burn_in", "h")
+#: The specification format of ``esmc sweep``: :data:`runkit.sweepspec.SPEC` with the ``[esmc]`` table (and
+#: ``granvisc sweep``'s ``[theory]``, accepted here so that the command line can refuse it with a pointer).
+SPEC = _spec.SPEC.extended("theory", "esmc", before="run")
 #: Prefix of the text hashed into a point's seed (:func:`derive_seed`; fixed: part of every seed).
 SEED_SALT = "granvisc-sweep-seed"
 
 
 def load_spec(path) -> dict:
-    """Read a TOML sweep specification (:data:`SPEC`); see :func:`granvisc.sweep.load_spec`."""
+    """Read a TOML sweep specification (:data:`SPEC`, :mod:`runkit.sweepspec`)."""
     return SPEC.load(path)
+
+
+class ResultStore(_store.ResultStore):
+    """The results folder of a sweep (:class:`runkit.store.ResultStore`, marked as granvisc sweep's are)."""
+
+    MARKER = _gdefaults.RESULTS_MARKER
+    OWNER = "granvisc"
+
+
+def write_table(table: dict, path, **kw):
+    """Write a column dict as CSV (and Parquet where pyarrow is installed), atomically (:func:`runkit.tables.write_table`)."""
+    kw.setdefault("install", _gdefaults.INSTALL_EXTRA)
+    return _tables.write_table(table, path, **kw)
+
+
+def _provenance() -> dict:
+    """granvisc's version, the git revision of the checkout, Python, numpy, numba (stored with every block)."""
+    return _keys.provenance({"granvisc_version": granvisc.__version__}, source=__file__)
 
 
 def derive_seed(sweep_seed: int, key: str) -> int:
@@ -114,7 +136,7 @@ def spec_points(spec: dict, flags=None, params=()) -> list[dict]:
     spec : dict
         A specification (:func:`load_spec`; ``{}`` for none).
     flags : argparse.Namespace, optional
-        Mixture flags (those not None override the spec, :func:`granvisc.sweep.merge_mixture`).
+        Mixture flags (those not None override the spec, :func:`runkit.sweepspec.merge_mixture`).
     params : iterable of str
         ``NAME=START:STOP:NUM`` or ``NAME=v1,v2,...`` (NAME in :data:`SWEEPABLE`), each at most once.
 
@@ -123,14 +145,14 @@ def spec_points(spec: dict, flags=None, params=()) -> list[dict]:
     ValueError
         For a bad parameter (named); ``particles``/``replicas`` that are not integers.
     """
-    base = _gsweep.merge_mixture(spec.get("mixture", {}), flags)
+    base = _spec.merge_mixture(spec.get("mixture", {}), flags)
     grid = dict(spec.get("grid", {}))
-    parsed = [_gsweep.parse_param(text, SWEEPABLE) for text in params or []]
+    parsed = [_spec.parse_param(text, SWEEPABLE) for text in params or []]
     names = [n for n, _ in parsed]
     if len(set(names)) != len(names):
         raise ValueError("each --param may appear once")
     grid.update(dict(parsed))
-    points = _gsweep.grid_points(base, grid, spec.get("points", ()))
+    points = _spec.grid_points(base, grid, spec.get("points", ()))
     for p in points:
         for k in ("particles", "replicas"):
             if k in p:
@@ -175,6 +197,9 @@ def _split(point: dict, settings: dict):
                 f"({', '.join(PER_POINT)}); got {k!r}"
             )
     if "measure" in sim and sim["measure"] is not None and not isinstance(sim["measure"], str):
+        if not isinstance(sim["measure"], (list, tuple)):
+            raise ValueError(f"measure must be a diagnostic's name or a list of names (esmc.DIAGNOSTICS); "
+                             f"got {sim['measure']!r}")
         sim["measure"] = list(sim["measure"])
     for k in ("phi", "alpha"):
         if k not in mix:
@@ -460,8 +485,9 @@ def run_plan(plan: SweepPlan, store, *, workers=None, scheduler=None, dask_local
     ``workers, scheduler, dask_local, progress``: see :func:`runkit.tasks.run_tasks`.  An interrupt keeps
     the finished blocks (:meth:`SweepPlan.blocks_done`).
     """
-    return _gsweep.run_tasks(plan.tasks, store, workers=workers, scheduler=scheduler, dask_local=dask_local,
-                             progress=progress, desc="esmc sweep")
+    return _tasks.run_tasks(plan.tasks, store, workers=workers, scheduler=scheduler, dask_local=dask_local,
+                            progress=progress, desc="esmc sweep", dask_install=_gdefaults.INSTALL_EXTRA,
+                            provenance_info=_provenance())
 
 
 def settings_from_spec(table: dict) -> tuple[dict, dict]:
@@ -469,6 +495,9 @@ def settings_from_spec(table: dict) -> tuple[dict, dict]:
     sim, opts = {}, {}
     for k, v in table.items():
         if k in SETTINGS:
+            if k == "measure" and not (isinstance(v, str) or (isinstance(v, list) and all(isinstance(n, str) for n in v))):
+                raise ValueError(f"[esmc] measure must be a diagnostic's name or a list of names (esmc.DIAGNOSTICS); "
+                                 f"got {v!r}")
             sim[k] = strict_bool(v, f"[esmc] {k}") if k == "thermostat" else v
         elif k in SWEEP_OPTIONS:
             opts[k] = strict_bool(v, f"[esmc] {k}") if k == "theory" else v

@@ -185,7 +185,8 @@ def _sweep_base(a, spec):
         for k in ("mass_ratio", "size_ratio", "x1"):
             base.setdefault(k, DEFAULTS[k])
     base.setdefault("phi", DEFAULTS["phi"])
-    base.setdefault("alpha", DEFAULTS["alpha"])
+    if "alpha_ij" not in base:  # one of alpha or alpha_ij
+        base.setdefault("alpha", DEFAULTS["alpha"])
     return base
 
 

@@ -12,7 +12,7 @@ with esmc (``esmc.defaults``).
 from __future__ import annotations
 
 __all__ = ["FIG5_MIXTURE", "MASS_RATIO", "SIZE_RATIO", "X1", "SHORTHAND", "THERMOSTAT", "CUMULANTS", "SONINE",
-           "CHUNK", "SWEEP_OUT", "RESULTS_SUFFIX"]
+           "CHUNK", "SWEEP_OUT", "RESULTS_SUFFIX", "RESULTS_MARKER", "INSTALL_EXTRA"]
 
 #: Fig. 5's mixture (m1/m2 = 4, sigma1/sigma2 = 1, x1 = 1/2), on its alpha = 0.9 curve at phi = 0.2:
 #: keyword arguments of granvisc.Mixture.  The default of ``granvisc`` and of ``esmc run``.
@@ -38,3 +38,7 @@ CHUNK = 20000
 SWEEP_OUT = "sweep.csv"
 #: The per-task results folder of a sweep is its table's name with this appended (``--results``).
 RESULTS_SUFFIX = ".parts"
+#: The file that marks a sweep's results folder (granvisc sweep and esmc sweep: the folders on disk have it).
+RESULTS_MARKER = ".granvisc-results"
+#: How the errors of a missing optional dependency (Dask, pyarrow) say to install it.
+INSTALL_EXTRA = "pip install 'granvisc[dask]'"

@@ -9,25 +9,8 @@ generic engine of :mod:`runkit` (:func:`runkit.tasks.run_tasks`: local process
 pool, or a Dask cluster; per-task result files in a :class:`ResultStore`,
 resume; one tidy table, :func:`write_table`).
 
-Specification file (TOML)::
-
-    out = "grid.csv"            # output table (CSV; .parquet beside it where pyarrow is installed)
-    seed = 1                    # sweep seed (simulations)
-
-    [mixture]                   # fixed parameters (binary shorthand or masses/diameters/fractions)
-    mass_ratio = 4.0
-    size_ratio = 1.0
-    x1 = 0.5
-    phi = 0.2
-    alpha = 0.9
-
-    [grid]                      # swept parameters: a list, or {start, stop, num}
-    alpha = {start = 0.5, stop = 1.0, num = 51}
-    phi = [0.0, 0.1, 0.2, 0.3]
-
-    [[points]]                  # and/or explicit points (each overrides [mixture])
-    phi = 0.45
-    alpha = 0.6
+Specification file (TOML): the format of :mod:`runkit.sweepspec` (``out``, ``seed``,
+``[mixture]``, ``[grid]``, ``[[points]]``, ``[run]``) with this program's table::
 
     [theory]                    # granvisc sweep
     thermostat = "driven"       # or "free"
@@ -59,8 +42,12 @@ from runkit import keys as _keys
 from runkit import store as _store
 from runkit import tables as _tables
 from runkit import tasks as _tasks
+from runkit import sweepspec as _spec
 from runkit.canonical import canonical
-from runkit.spec import SpecFormat
+from runkit.sweepspec import (  # noqa: F401 - the shared spec layer, part of this module's API
+    BINARY, MAX_GRID_POINTS, MIXTURE_KEYS, PER_SPECIES, RUN_KEYS, SHORTHAND, SpecError, check_grid_size, grid_points,
+    merge_mixture, parse_param, values_of,
+)
 
 from . import __version__
 from . import defaults as _defaults
@@ -100,31 +87,14 @@ __all__ = [
 
 #: Theory outputs in the table (:data:`granvisc.fields.COLUMNS`; per species: gamma_i, c_i, eta_kinetic_i).
 COLUMNS = _fields.COLUMNS
-#: Binary-shorthand parameters (always present as table columns of a binary sweep).
-SHORTHAND = ("mass_ratio", "size_ratio", "x1", "phi", "alpha")
 #: Parameters of the per-species form that may be held fixed.
-EXPLICIT = ("masses", "diameters", "fractions")
+EXPLICIT = PER_SPECIES
 #: Grid points per theory task (``granvisc.defaults.CHUNK``).
 DEFAULT_CHUNK = _defaults.CHUNK
-#: Keys a ``[run]`` table may have (where a sweep runs).
-RUN_KEYS = ("workers", "scheduler", "dask_local", "results")
-#: Keys a ``[mixture]`` table may have (the :class:`granvisc.Mixture` arguments a sweep takes).
-MIXTURE_KEYS = ("mass_ratio", "size_ratio", "x1", "masses", "diameters", "fractions", "phi", "alpha", "alpha_ij",
-                "contact", "reference", "dimension")
-#: Most points one sweep may have (a grid, or one swept parameter's NUM).  The theory sweep holds
-#: the whole grid in memory, ~200 bytes per binary point (parameters, chi_ij, alpha_ij, outputs):
-#: 2e7 points are ~4 GB.  Larger grids are refused before anything is allocated; split them.
-MAX_GRID_POINTS = 20_000_000
-
-
-class SpecError(ValueError):
-    """A sweep specification (file or flags) that cannot be run; the message names the entry."""
-
-
-#: The file that marks a results folder of a sweep (the same for granvisc and esmc, as the folders on disk have it).
-MARKER = ".granvisc-results"
+#: The file that marks a results folder of a sweep (``granvisc.defaults.RESULTS_MARKER``).
+MARKER = _defaults.RESULTS_MARKER
 #: How the errors of a missing optional dependency (Dask, pyarrow) say to install it.
-INSTALL_EXTRA = "pip install 'granvisc[dask]'"
+INSTALL_EXTRA = _defaults.INSTALL_EXTRA
 
 
 class ResultStore(_store.ResultStore):
@@ -152,113 +122,8 @@ def run_tasks(tasks, store, **kw):
     return _tasks.run_tasks(tasks, store, **kw)
 
 
-# -------------------------------------------------------------- values
-def parse_param(text: str, allowed=SHORTHAND):
-    """``NAME=START:STOP:NUM`` (linspace) or ``NAME=v1,v2,...`` -> ``(name, values)``.
-
-    Raises
-    ------
-    SpecError
-        For an unknown name or values that are not numbers (NUM must be an integer >= 1).
-    """
-    if "=" not in text:
-        raise SpecError(f"expected NAME=START:STOP:NUM or NAME=v1,v2,...; got {text!r}")
-    name, spec = text.split("=", 1)
-    name = name.strip().replace("-", "_")
-    if name not in allowed:
-        raise SpecError(f"sweep parameter must be one of {', '.join(allowed)}; got {name!r}")
-    try:
-        if ":" in spec:
-            lo, hi, num = spec.split(":")
-            if int(num) < 1 or float(num) != int(num):
-                raise ValueError
-            check_grid_size(int(num), f"{name} (NUM)")
-            values = np.linspace(_finite(lo), _finite(hi), int(num))
-        else:
-            values = np.array([_finite(v) for v in spec.split(",") if v.strip()])
-    except SpecError:
-        raise
-    except ValueError:
-        raise SpecError(f"bad values for {name}: {spec!r} (START:STOP:NUM with NUM an integer >= 1, "
-                        "or comma-separated finite numbers)") from None
-    if values.size == 0:
-        raise SpecError(f"no values for {name}")
-    return name, values
-
-
-def _finite(text) -> float:
-    v = float(text)
-    if not math.isfinite(v):
-        raise ValueError(f"not finite: {text!r}")
-    return v
-
-
-def check_grid_size(n: int, what: str = "the grid") -> None:
-    """Raise :class:`SpecError` if ``n`` points exceed :data:`MAX_GRID_POINTS` (before anything is allocated)."""
-    if n > MAX_GRID_POINTS:
-        raise SpecError(f"{what} has {n:.3g} points, more than the limit of {MAX_GRID_POINTS:.3g} "
-                        "(granvisc.sweep.MAX_GRID_POINTS); split the sweep into several")
-
-
-def values_of(name: str, value) -> np.ndarray:
-    """The values of a swept parameter from a spec entry: a number, a list, or ``{start, stop, num}``."""
-    if isinstance(value, dict):
-        extra = set(value) - {"start", "stop", "num"}
-        if extra or not {"start", "stop", "num"} <= set(value):
-            raise SpecError(f"grid.{name}: expected {{start, stop, num}}; got {value!r}")
-        num = value["num"]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise SpecError(f"grid.{name}.num must be an integer >= 1; got {num!r}")
-        check_grid_size(num, f"grid.{name}")
-        try:
-            if any(isinstance(value[k], (bool, str)) for k in ("start", "stop")):
-                raise TypeError
-            return np.linspace(_finite(value["start"]), _finite(value["stop"]), num)
-        except (TypeError, ValueError):
-            raise SpecError(f"grid.{name}: start and stop must be numbers; got {value!r}") from None
-    if isinstance(value, (list, tuple)):
-        if not value:
-            raise SpecError(f"grid.{name}: no values")
-        check_grid_size(len(value), f"grid.{name}")
-        try:
-            if any(isinstance(v, (bool, str)) for v in value):
-                raise TypeError
-            return np.array([_finite(v) for v in value])
-        except (TypeError, ValueError):
-            raise SpecError(f"grid.{name}: values must be finite numbers; got {value!r}") from None
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
-        if not math.isfinite(value):
-            raise SpecError(f"grid.{name}: values must be finite numbers; got {value!r}")
-        return np.array([float(value)])
-    raise SpecError(f"grid.{name}: expected a number, a list or {{start, stop, num}}; got {value!r}")
-
-
-#: The format of a sweep specification file: its top-level entries (in the order of the messages) and checks.
-#: Another client (``esmc.sweep``) extends a copy of it with its own table.
-SPEC = SpecFormat(SpecError)
-for _name, _kind in (("out", "any"), ("seed", "any"), ("mixture", "table"), ("grid", "table"), ("points", "any"),
-                     ("theory", "table"), ("run", "table")):
-    SPEC.register(_name, _kind)
-del _name, _kind
-
-
-@SPEC.check
-def _check_spec(spec: dict, path) -> None:
-    """The entries of the tables of this module (and the ``grid`` values as arrays)."""
-    if "run" in spec:
-        bad = set(spec["run"]) - set(RUN_KEYS)
-        if bad:
-            raise SpecError(f"{path}: unknown [run] entries {sorted(bad)}; allowed: {', '.join(RUN_KEYS)}")
-    if "points" in spec and (not isinstance(spec["points"], list) or not all(isinstance(p, dict) for p in spec["points"])):
-        raise SpecError(f"{path}: points must be an array of tables ([[points]])")
-    bad = set(spec.get("mixture", {})) - set(MIXTURE_KEYS)
-    if bad:
-        raise SpecError(f"{path}: unknown [mixture] entries {sorted(bad)}; allowed: {', '.join(MIXTURE_KEYS)}")
-    for k in ("out", "results"):
-        v = spec.get(k) if k == "out" else spec.get("run", {}).get(k)
-        if v is not None and (not isinstance(v, str) or not v):
-            raise SpecError(f"{path}: {k} must be a file name (a non-empty string); got {v!r}")
-    spec["grid"] = {k: values_of(k, v) for k, v in spec.get("grid", {}).items()}
+#: The format of a ``granvisc sweep`` specification: :data:`runkit.sweepspec.SPEC` with the ``[theory]`` table.
+SPEC = _spec.SPEC.extended("theory", before="run")
 
 
 def load_spec(path, tables=()) -> dict:
@@ -273,46 +138,6 @@ def load_spec(path, tables=()) -> dict:
         For a missing file, bad TOML, or unknown tables/keys (named).
     """
     return (SPEC.extended(*tables, before="run") if tables else SPEC).load(path)
-
-
-PER_SPECIES = ("masses", "diameters", "fractions")
-BINARY = ("mass_ratio", "size_ratio", "x1")
-
-
-def merge_mixture(spec_mixture: dict, args) -> dict:
-    """The fixed mixture of a sweep: a spec's ``[mixture]`` table, overridden by command-line flags.
-
-    ``args`` is an argparse namespace; every one of its mixture attributes that is not
-    None overrides the spec.  A per-species flag (masses, diameters, fractions)
-    drops the spec's binary shorthand, and a shorthand flag drops the spec's
-    per-species lists, so that the two forms never mix.
-    """
-    base = dict(spec_mixture)
-    flags = {k: getattr(args, k) for k in BINARY + PER_SPECIES + ("phi", "alpha", "dimension")
-             if getattr(args, k, None) is not None}
-    if any(k in flags for k in PER_SPECIES):
-        for k in BINARY:
-            base.pop(k, None)
-    if any(k in flags for k in BINARY):
-        for k in PER_SPECIES:
-            base.pop(k, None)
-    base.update(flags)
-    return base
-
-
-def grid_points(base: dict, grid: dict, points=()) -> list[dict]:
-    """The points of a sweep: ``base`` updated by every combination of ``grid`` (first name slowest), then ``points``."""
-    out = []
-    if grid:
-        names = list(grid)
-        mesh = np.meshgrid(*[np.asarray(grid[n], float) for n in names], indexing="ij")
-        for idx in np.ndindex(mesh[0].shape):
-            out.append({**base, **{n: float(m[idx]) for n, m in zip(names, mesh)}})
-    for p in points:
-        out.append({**base, **p})
-    if not grid and not points:
-        out.append(dict(base))
-    return out
 
 
 # --------------------------------------------------------- theory sweep
