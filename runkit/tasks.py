@@ -177,6 +177,12 @@ def _pool_init(threads, parent_pid=None):
 
 
 
+#: Where a local Dask cluster's scheduler serves its dashboard: a free port.  (``None`` is not "none":
+#: the scheduler's HTTP server then tries 8787, and with another Dask process on it warns "Port 8787
+#: is already in use", which stops a run under ``-W error``.)
+LOCAL_DASHBOARD = ":0"
+
+
 def _dask_client(scheduler, dask_local, install="pip install 'dask[distributed]'"):
     try:
         from dask.distributed import Client, LocalCluster
@@ -190,7 +196,7 @@ def _dask_client(scheduler, dask_local, install="pip install 'dask[distributed]'
         if isinstance(dask_local, bool) or not isinstance(dask_local, (int, np.integer)) or dask_local < 1:
             raise ValueError(f"dask_local must be an integer >= 1 (workers); got {dask_local!r}")
         cluster = LocalCluster(n_workers=int(dask_local), threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=40)
+                               dashboard_address=LOCAL_DASHBOARD, silence_logs=40)
         return Client(cluster), cluster, f"dask(LocalCluster, {int(dask_local)} workers)"
     if not isinstance(scheduler, str) or not scheduler:
         raise ValueError(f"scheduler must be an address such as tcp://HOST:PORT; got {scheduler!r}")

@@ -436,21 +436,47 @@ def reference(tmp_path_factory):
     return _npz(out)
 
 
+def _checkpoint_id(path):
+    """The identity of the checkpoint file now (a new one is a new inode: written atomically), or None."""
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return None
+    return st.st_ino, st.st_mtime_ns
+
+
+def _signal_after_checkpoints(proc, ckpt, sig, n, timeout=240.0):
+    """Send ``sig`` to ``proc`` once it has written ``n`` checkpoints of its own; False if it ended first.
+
+    A checkpoint is written only by the run loop (``--checkpoint-every 0``: after every chunk), so the
+    signal always reaches esmc's own handlers, never the interpreter's start-up, whose default SIGINT
+    handler prints a traceback and exits -2 (the flaky exit of a delay measured in seconds).
+    """
+    seen, count = _checkpoint_id(ckpt), 0
+    deadline = time.monotonic() + timeout
+    while proc.poll() is None and time.monotonic() < deadline:
+        now = _checkpoint_id(ckpt)
+        if now is not None and now != seen:
+            seen, count = now, count + 1
+            if count >= n:
+                proc.send_signal(sig)
+                return True
+        time.sleep(0.002)
+    return False
+
+
 def _signal_then_resume(tmp_path, plan):
-    """Run, signalling as ``plan`` says ((signal, delay) per attempt), resuming until done; returns the output."""
+    """Run, signalling as ``plan`` says ((signal, checkpoints) per attempt), resuming until done; returns the output."""
     out = str(tmp_path / "r.npz")
     ckpt = str(tmp_path / "r.ckpt.npz")
     attempts = 0
-    for sig, delay in [*plan, (None, None)]:
+    for sig, n_ckpt in [*plan, (None, None)]:
         attempts += 1
         args = [sys.executable, "-m", "esmc", *SIGRUN, "--out", out] + (["--resume"] if attempts > 1 else [])
         proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
         try:
             if sig is not None:
-                try:
-                    proc.wait(timeout=delay)
-                except subprocess.TimeoutExpired:
-                    proc.send_signal(sig)
+                _signal_after_checkpoints(proc, ckpt, sig, n_ckpt)
             _, err = proc.communicate(timeout=300)
         finally:
             if proc.poll() is None:
@@ -461,27 +487,26 @@ def _signal_then_resume(tmp_path, plan):
         if rc == 0:
             assert not os.path.exists(ckpt) and not os.path.exists(out + ".lock")
             return out
-        if rc < 0 and os.path.exists(out) and not os.path.exists(ckpt):
-            # killed after the output was complete and the checkpoint removed: done (SIGKILL; or SIGINT/SIGTERM
-            # during the interpreter's shutdown, which restores the default handlers after esmc returned)
+        if rc < 0 and rc != -signal.SIGKILL and os.path.exists(out) and not os.path.exists(ckpt):
+            # the signal came after the output was complete and the checkpoint removed, during the
+            # interpreter's shutdown (which restores the default handlers after esmc returned): done
             return out
-        # -SIGINT/-SIGTERM with nothing said: the signal came during the interpreter's own start-up or
-        # shutdown, outside esmc's code (a loaded machine can take a second there); nothing was lost then
-        assert rc in (130, 143, -signal.SIGKILL) or (rc in (-signal.SIGTERM, -signal.SIGINT) and not err), (rc, err)
+        assert rc in (130, 143, -signal.SIGKILL), (rc, err)
         if rc in (130, 143):
             lines = [ln for ln in err.splitlines() if ln.startswith("esmc:")]
-            assert len(lines) == 1 and ("--resume" in err or "nothing to save" in err), err
+            assert len(lines) == 1 and "--resume" in err, err
         assert not [f for f in os.listdir(tmp_path) if ".tmp-" in f], os.listdir(tmp_path)  # no torn temp files
     pytest.fail("the run did not finish after its last, unsignalled attempt")
 
 
 def _plans(n, seed):
+    """``n`` plans of 1 or 2 signalled attempts: (signal, checkpoints of that attempt before the signal)."""
     rnd = random.Random(seed)
     sigs = [signal.SIGINT, signal.SIGTERM, signal.SIGKILL]
-    return [[(sigs[(k + j) % 3], rnd.uniform(0.2, 2.6)) for j in range(rnd.randint(1, 2))] for k in range(n)]
+    return [[(sigs[(k + j) % 3], rnd.randint(1, 3)) for j in range(rnd.randint(1, 2))] for k in range(n)]
 
 
-@pytest.mark.parametrize("plan", _plans(4, seed=11), ids=lambda p: "+".join(f"{s.name}@{d:.2f}" for s, d in p))
+@pytest.mark.parametrize("plan", _plans(4, seed=11), ids=lambda p: "+".join(f"{s.name}@ckpt{n}" for s, n in p))
 def test_fuzz_signals_then_resume_equal_the_uninterrupted_run(plan, reference, tmp_path):  # 4 cases (6 signals)
     summary, arrays = _npz(_signal_then_resume(tmp_path, plan))
     ref_summary, ref_arrays = reference
@@ -492,7 +517,7 @@ def test_fuzz_signals_then_resume_equal_the_uninterrupted_run(plan, reference, t
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("plan", _plans(24, seed=12), ids=lambda p: "+".join(f"{s.name}@{d:.2f}" for s, d in p))
+@pytest.mark.parametrize("plan", _plans(24, seed=12), ids=lambda p: "+".join(f"{s.name}@ckpt{n}" for s, n in p))
 def test_fuzz_signals_then_resume_many(plan, reference, tmp_path):  # 24 cases (slow)
     summary, arrays = _npz(_signal_then_resume(tmp_path, plan))
     assert summary == reference[0]

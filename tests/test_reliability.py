@@ -7,6 +7,7 @@ a number printed by the code under test.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -435,27 +436,71 @@ def test_12_a_signal_is_one_line_and_keeps_finished_blocks(tmp_path, sig, code):
     assert not [w for w in workers if w.is_running() and w.status() != "zombie"]
 
 
-def test_13_pool_workers_die_with_a_killed_parent(tmp_path):
-    p = subprocess.Popen(_slow_sweep_cmd(tmp_path, 2), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         env=_env())
+def _subreaper(on: bool) -> bool:
+    """Make this process the subreaper of its descendants (Linux prctl): orphans are then its children to reap."""
+    import ctypes
+
     try:
-        deadline = time.time() + 120
-        workers = []
-        while time.time() < deadline:
-            workers = [c for c in _children(p.pid) if "resource_tracker" not in " ".join(c.cmdline())]
-            if len(workers) >= 2 and len(list((tmp_path / "o.csv.parts").glob("*.npz"))) >= 1:
-                break
-            time.sleep(0.05)
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_CHILD_SUBREAPER = 36
+        return libc.prctl(PR_SET_CHILD_SUBREAPER, int(on), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _reap(pids, timeout):
+    """Wait (``waitpid``) for the processes ``pids``, children of this one, to exit; returns those still running."""
+    pending = set(pids)
+    deadline = time.monotonic() + timeout
+    while pending:
+        for pid in list(pending):
+            try:
+                done, _ = os.waitpid(pid, os.WNOHANG)
+            except ChildProcessError:  # not a child of this process (or reaped already): gone or elsewhere
+                done = pid
+            if done:
+                pending.discard(pid)
+        if not pending or time.monotonic() >= deadline:
+            break
+        time.sleep(0.05)
+    return pending
+
+
+def test_13_pool_workers_die_with_a_killed_parent(tmp_path):
+    """Killed with SIGKILL, the sweep's parent takes its pool workers with it (runkit.tasks: PDEATHSIG).
+
+    This test process is the subreaper of the sweep's processes while it runs, so the orphaned
+    workers become its children: it waits for their exit itself (``waitpid``), and leaves no zombie
+    behind for the next test, whatever the machine's init does with orphans.
+    """
+    if not _subreaper(True):
+        pytest.skip("needs prctl(PR_SET_CHILD_SUBREAPER) (Linux)")
+    pending = set()
+    try:
+        p = subprocess.Popen(_slow_sweep_cmd(tmp_path, 2), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             env=_env())
+        try:
+            deadline = time.time() + 120
+            workers = []
+            while time.time() < deadline:
+                workers = [c for c in _children(p.pid) if "resource_tracker" not in " ".join(c.cmdline())]
+                if len(workers) >= 2 and len(list((tmp_path / "o.csv.parts").glob("*.npz"))) >= 1:
+                    break
+                time.sleep(0.05)
+            descendants = [c.pid for c in _children(p.pid)]  # the workers and multiprocessing's resource tracker
+        finally:
+            p.kill()  # SIGKILL: no handler runs in the parent
+            p.wait(timeout=30)
         assert len(workers) >= 2
-        p.kill()  # SIGKILL: no handler runs in the parent
-        p.wait(timeout=30)
-        deadline = time.time() + 15  # the workers poll their parent once a second; prctl is immediate
-        while time.time() < deadline and any(w.is_running() and w.status() != "zombie" for w in workers):
-            time.sleep(0.1)
-        alive = [w for w in workers if w.is_running() and w.status() != "zombie"]
+        # the workers poll their parent once a second; prctl is immediate
+        pending = _reap(descendants, timeout=15)
+        alive = [w.pid for w in workers if w.pid in pending]
     finally:
-        for w in _children(p.pid):
-            w.kill()
+        for pid in pending:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+        _reap(pending, timeout=10)
+        _subreaper(False)
     assert not alive
 
 

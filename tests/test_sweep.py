@@ -16,10 +16,12 @@ What is checked against what:
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -31,7 +33,7 @@ import granvisc as gv
 from esmc.sweep import derive_seed
 from granvisc import cli
 from runkit.keys import key_of
-from runkit.tasks import DaskUnavailable
+from runkit.tasks import LOCAL_DASHBOARD, DaskUnavailable
 from granvisc.sweep import SpecError, load_spec, parse_param, theory_sweep
 
 BASE = dict(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
@@ -189,11 +191,27 @@ def test_esmc_sweep_points_are_simulate_bit_for_bit(tmp_path):
         esmc_sweep([dict(phi=0.1, alpha=1.5)], settings=ESMC_SETTINGS)
 
 
+@contextlib.contextmanager
+def _port_8787_taken():
+    """Hold Dask's default dashboard port (8787), as another Dask process on the machine would."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        try:
+            sock.bind(("", 8787))
+            sock.listen(1)
+        except OSError:
+            pass  # taken already: by another process, the case this stands for
+        yield
+    finally:
+        sock.close()
+
+
 @pytest.fixture(scope="module")
 def dask_cluster():
     distributed = pytest.importorskip("dask.distributed")
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
-                                       silence_logs=40)
+    with _port_8787_taken():  # the cluster must not depend on 8787 being free (its dashboard binds a free port)
+        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                           dashboard_address=LOCAL_DASHBOARD, silence_logs=40)
     try:
         yield cluster
     finally:
@@ -231,11 +249,14 @@ def test_esmc_sweep_cli_dask_local_and_spec(tmp_path):
         "[esmc]\nparticles = 600\nreplicas = 2\nduration = 14.0\nburn_in = 2.0\ntheory = false\n"
     )
     outs = {}
+    env = {**_env(), "PYTHONWARNINGS": "ignore,default:Port 8787"}  # Dask's warning when 8787 is taken: shown
     for name, extra in (("local", ["--workers", "1"]), ("dask", ["--dask-local", "2"])):
         out = tmp_path / f"{name}.csv"
-        p = subprocess.run([sys.executable, "-m", "esmc", "sweep", str(spec), "--out", str(out), *extra],
-                           capture_output=True, text=True, env=_env(), timeout=300)
+        with _port_8787_taken():
+            p = subprocess.run([sys.executable, "-m", "esmc", "sweep", str(spec), "--out", str(out), *extra],
+                               capture_output=True, text=True, env=env, timeout=300)
         assert p.returncode == 0, p.stderr
+        assert "8787" not in p.stderr, p.stderr  # the local cluster's dashboard took a free port
         assert "wrote 2 points" in p.stdout and "2 replica blocks computed" in p.stdout
         outs[name] = _rows(out)
     assert "dask(LocalCluster, 2 workers)" in p.stdout
