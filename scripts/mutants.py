@@ -26,7 +26,7 @@ THEORY = [  # (node ids, not -k: pytest's -k applies to every file of the comman
 ESMC_STAGES = [
     "tests/test_esmc_validation.py", "-k",
     "conserve or heating or frequency or pressure_is or loss_per_collision or plateau or extrapolate or signs "
-    "or (driven_homogeneous_state_binary and not slow)",
+    "or (driven_homogeneous_state_binary and not slow) or rao_blackwellised",
 ]
 ESMC_SLOW = ["tests/test_esmc_validation.py", "-k", "rao_blackwellised or frequency_is_enskog_slow"]
 
@@ -189,4 +189,24 @@ MUTANTS = [
     _m("sim-estimator-cumulant-1pct", "estimator", "esmc/estimate.py",
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.0)",
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.01)", ESMC_STAGES, ESMC_SLOW),
+]
+
+# ---------------------------------------------------------------------- appended (issue 19: esmc, sweeps)
+#: The default-suite checks of the extrapolation fit (esmc.estimate.fit_a2) against an exact line and numpy.polyfit.
+ESMC_FIT = ["tests/test_esmc_validation.py::test_extrapolate_fit_recovers_an_exact_line_in_a_star_squared",
+            "tests/test_esmc_validation.py::test_extrapolate_fit_is_least_squares_with_inverse_variance_weights_of_the_group_means"]
+#: The default-suite checks of the theory sweep's block keys.
+SWEEP_KEYS = ["tests/test_sweep.py::test_a_resumed_free_cooling_sweep_does_not_reuse_driven_blocks",
+              "tests/test_sweep.py::test_the_theory_sweep_block_key_changes_with_every_option_that_changes_a_number"]
+STAGES = STAGES + ("theory sweep",)
+MUTANTS += [
+    _m("sim-estimator-extrapolation-in-a-not-a2", "estimator", "esmc/estimate.py",
+       "xs.append(a2[sel].mean())\n        ys.append(m)", "xs.append(np.sqrt(a2[sel]).mean())\n        ys.append(m)", ESMC_FIT, ESMC_SLOW),
+    _m("sim-estimator-extrapolation-slope-sign", "estimator", "esmc/estimate.py",
+       "\n    A = np.stack([np.ones_like(x), x], axis=1)", "\n    A = np.stack([np.ones_like(x), -x], axis=1)", ESMC_FIT, ESMC_SLOW),
+    _m("sim-estimator-fit-weight-power", "estimator", "esmc/estimate.py",
+       "max(float(se), 1e-150) ** 2)", "max(float(se), 1e-150) ** 1)", ESMC_FIT, ESMC_SLOW),
+    _m("sweep-theory-key-without-thermostat", "theory sweep", "granvisc/sweep.py",
+       '"thermostat": thermostat, "cumulants": cumulants, "chunk": int(chunk)',
+       '"cumulants": cumulants, "chunk": int(chunk)', SWEEP_KEYS),
 ]

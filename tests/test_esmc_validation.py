@@ -585,6 +585,80 @@ def test_binary_cumulants_have_the_theory_signs():
     _binary_cumulant_signs(particles=10000, replicas=8, duration=30.0)
 
 
+def test_rao_blackwellised_transfer_xy_equals_the_literal_one_in_a_dense_sheared_run():
+    """The xy component of the Rao-Blackwellised transfer (what eta_c* uses) against the literal (70), fast.
+
+    Same expectation (the acceptance averaged out, :mod:`esmc.collide`).  Dense (phi = 0.4) and
+    strongly sheared (a*(0) = 0.5, 0.22 at the end), where P^c_xy is large beside its noise: 8 x 2000
+    particles over 10 collision times (6e5 collisions, ~3 s) resolve the ratio to 0.46 % (one standard
+    error, measured; K stderr, asserted < 2.5 %), so an error of 5 % in the xy component alone (the
+    audit's mutant) is ~10 standard errors off.  The slow twin below resolves 1-2 % at phi = 0.2.
+    """
+    mix = granvisc.Mixture(masses=[1.0], phi=0.4, alpha=0.9)
+    r = _sim(mix, particles=2000, replicas=8, shear=0.5, duration=10.0, burn_in=1.0, seed=5,
+             measure=["eta", "literal"])
+    ts = r.series
+    ds = np.diff(np.concatenate([[0.0], ts["s"]]))
+    q = np.sum(ts["pxy_collisional"] * ds, 1) / np.sum(ts["pxy_collisional_accepted"] * ds, 1) - 1
+    se = q.std(ddof=1) / np.sqrt(q.size)
+    assert K * se < 0.025
+    assert abs(q.mean()) <= K * se, q
+
+
+def _exact_line_replicas(eta0, k, rates, per_group=4):
+    """Per-replica (a*^2, eta, group) on eta = eta0 + k a*^2, with a zero-mean spread within each group."""
+    a2, eta, groups = [], [], []
+    spread = np.array([1.0, -1.0, 2.0, -2.0])[:per_group] * 0.01
+    jitter = np.array([0.0, 0.02, -0.01, -0.01])[:per_group]  # a* varies between the replicas of a rate
+    for g, rate in enumerate(rates):
+        x = (rate * (1.0 + jitter)) ** 2
+        a2.extend(x)
+        eta.extend(eta0 + k * x + spread * (1 + g))
+        groups.extend([g] * per_group)
+    return np.array(a2), np.array(eta), np.array(groups)
+
+
+def test_extrapolate_fit_recovers_an_exact_line_in_a_star_squared():
+    """eta*(a*) = eta0 + k a*^2: group means on the line give eta0 and k exactly (whatever the weights).
+
+    Tolerance 1e-12 relative: the rounding of sums of a dozen O(1) numbers and a 2 x 2 inverse.
+    """
+    a2, eta, groups = _exact_line_replicas(2.5, -4.0, rates=(0.05, 0.1, 0.2))
+    eta0, eta0_se, k, k_se = esmc_estimate.fit_a2(a2, eta, groups)
+    assert eta0 == pytest.approx(2.5, rel=1e-12)
+    assert k == pytest.approx(-4.0, rel=1e-12)
+    assert eta0_se > 0 and k_se > 0
+
+
+def test_extrapolate_fit_is_least_squares_with_inverse_variance_weights_of_the_group_means():
+    """Against numpy.polyfit of the group means with weights 1/se (polyfit squares them: 1/se^2).
+
+    Groups of different sizes and spreads (so that the weights matter); se is the standard error of
+    each group's mean (ddof = 1), computed here.  Tolerance 1e-9 relative: two solvers of the same
+    2 x 2 normal equations (lstsq and an inverse), condition number ~1e4 here.
+    """
+    rnd = np.random.default_rng(7)
+    a2, eta, groups = [], [], []
+    for g, (rate, n, sd) in enumerate(((0.05, 3, 0.02), (0.1, 5, 0.05), (0.15, 4, 0.01), (0.2, 6, 0.08))):
+        x = (rate * (1 + 0.02 * rnd.standard_normal(n))) ** 2
+        a2.extend(x)
+        eta.extend(1.7 - 3.0 * x + sd * rnd.standard_normal(n))
+        groups.extend([g] * n)
+    a2, eta, groups = np.array(a2), np.array(eta), np.array(groups)
+    xs, ys, ses = [], [], []
+    for g in np.unique(groups):
+        sel = groups == g
+        xs.append(a2[sel].mean())
+        ys.append(eta[sel].mean())
+        ses.append(eta[sel].std(ddof=1) / np.sqrt(sel.sum()))
+    (k_want, eta0_want), cov = np.polyfit(xs, ys, 1, w=1.0 / np.array(ses), cov="unscaled")
+    eta0, eta0_se, k, k_se = esmc_estimate.fit_a2(a2, eta, groups)
+    assert eta0 == pytest.approx(eta0_want, rel=1e-9)
+    assert k == pytest.approx(k_want, rel=1e-9)
+    assert eta0_se == pytest.approx(np.sqrt(cov[1, 1]), rel=1e-9)
+    assert k_se == pytest.approx(np.sqrt(cov[0, 0]), rel=1e-9)
+
+
 # ---------------------------------------------------------------- slow stage checks
 @pytest.mark.slow
 @pytest.mark.parametrize("kw,shear", HEATING)

@@ -308,3 +308,66 @@ def test_a_killed_sweep_resumes_without_recomputing_finished_blocks(tmp_path):
     for row, k in zip(rows, range(6)):
         assert float(row["eta"]) == ref["eta"][k] and float(row["gamma_1_err"]) == ref["gamma_1_err"][k]
         assert int(row["seed"]) == ref["seed"][k]
+
+
+# ------------------------------------------------------------ theory sweep keys
+#: The baselines of the key test: the binary shorthand and the per-species form (alpha swept in both).
+KEY_BINARY = dict(mass_ratio=2.0, size_ratio=1.2, x1=0.4, phi=0.2)
+KEY_SPECIES = dict(masses=[1.0, 2.0], diameters=[1.0, 1.3], fractions=[0.6, 0.4], phi=0.2)
+KEY_GRID = {"alpha": [0.8]}
+#: Pairs of sweeps (base, grid, options) that differ in one option that changes the numbers of the table.
+KEY_PAIRS = {
+    "thermostat": ((KEY_BINARY, KEY_GRID, {}), (KEY_BINARY, KEY_GRID, dict(thermostat="free"))),
+    "cumulants": ((KEY_BINARY, KEY_GRID, {}), (KEY_BINARY, KEY_GRID, dict(cumulants=False))),
+    "cumulants=K": ((KEY_BINARY, KEY_GRID, {}), (KEY_BINARY, KEY_GRID, dict(cumulants=3))),
+    "sonine": ((KEY_BINARY, KEY_GRID, {}), (KEY_BINARY, KEY_GRID, dict(sonine=2))),
+    "rtol": ((KEY_BINARY, KEY_GRID, dict(sonine="auto", rtol=0.3)), (KEY_BINARY, KEY_GRID, dict(sonine="auto", rtol=1e-6))),
+    "grid": ((KEY_BINARY, KEY_GRID, {}), (KEY_BINARY, {"alpha": [0.7]}, {})),
+    "alpha_ij": ((KEY_BINARY, KEY_GRID, {}), ({**KEY_BINARY, "alpha_ij": [[0.8, 0.7], [0.7, 0.8]]}, {"phi": [0.2]}, {})),
+    "contact": (({**KEY_BINARY, "contact": "carnahan-starling"}, KEY_GRID, {}),
+                ({**KEY_BINARY, "contact": "boltzmann"}, KEY_GRID, {})),
+    "reference": ((KEY_BINARY, KEY_GRID, {}), ({**KEY_BINARY, "reference": [1, 1]}, KEY_GRID, {})),
+    "dimension": ((KEY_BINARY, KEY_GRID, {}), ({**KEY_BINARY, "dimension": 2}, KEY_GRID, {})),
+    **{k: ((KEY_BINARY, KEY_GRID, {}), ({**KEY_BINARY, k: KEY_BINARY[k] * 1.25}, KEY_GRID, {}))
+       for k in ("mass_ratio", "size_ratio", "x1", "phi")},
+    "alpha": (({**KEY_BINARY, "alpha": 0.8}, {"phi": [0.2]}, {}), ({**KEY_BINARY, "alpha": 0.9}, {"phi": [0.2]}, {})),
+    **{k: ((KEY_SPECIES, KEY_GRID, {}), ({**KEY_SPECIES, k: [v * 1.1 for v in KEY_SPECIES[k][:1]] + KEY_SPECIES[k][1:]
+                                          if k != "fractions" else [0.5, 0.5]}, KEY_GRID, {}))
+       for k in ("masses", "diameters", "fractions")},
+}
+#: theory_sweep's keywords that change no number of the table (how and where it runs).
+KEY_NEUTRAL = {"chunk", "results_dir", "workers", "scheduler", "dask_local", "progress"}
+
+
+def test_every_option_and_mixture_key_of_a_theory_sweep_has_a_key_case():
+    import inspect
+
+    from runkit.sweepspec import MIXTURE_KEYS
+
+    options = set(inspect.signature(theory_sweep).parameters) - {"base", "grid"} - KEY_NEUTRAL
+    assert options <= set(KEY_PAIRS), options - set(KEY_PAIRS)
+    assert set(MIXTURE_KEYS) <= set(KEY_PAIRS), set(MIXTURE_KEYS) - set(KEY_PAIRS)
+
+
+@pytest.mark.parametrize("name", sorted(KEY_PAIRS))
+def test_the_theory_sweep_block_key_changes_with_every_option_that_changes_a_number(name, tmp_path):
+    """A resumed sweep reuses a block only if it holds the same numbers: every option that changes a
+    number of the table is in the block's key (the audit's mutant dropped the thermostat)."""
+    tables, keys = [], []
+    for i, (base, grid, opts) in enumerate(KEY_PAIRS[name]):
+        table, stats = theory_sweep(base, grid, results_dir=tmp_path / f"r{i}", workers=1, **opts)
+        tables.append(table)
+        keys.append(set(stats.keys))
+    numbers = [k for k in ("eta", "eta_kinetic", "zeta", "pressure", "gamma_1", "c_1", "sonine") if k in tables[0]]
+    assert any(not np.array_equal(tables[0][k], tables[1][k], equal_nan=True) for k in numbers), "same numbers"
+    assert not keys[0] & keys[1]
+
+
+def test_a_resumed_free_cooling_sweep_does_not_reuse_driven_blocks(tmp_path):
+    """The same results folder, the same grid, the other thermostat: every block computed anew."""
+    grid = {"phi": [0.1, 0.2], "alpha": [0.7, 0.9]}
+    _, driven = theory_sweep(BASE, grid, thermostat="driven", results_dir=tmp_path, chunk=2, workers=1)
+    table, free = theory_sweep(BASE, grid, thermostat="free", results_dir=tmp_path, chunk=2, workers=1)
+    assert driven.computed == 2 and free.reused == 0 and free.computed == 2
+    mix = gv.Mixture(mass_ratio=4.0, size_ratio=1.0, x1=0.5, phi=0.2, alpha=0.9)
+    assert float(table["eta"][-1]) == float(gv.shear_viscosity(mix, "free").eta)  # the same function, free
