@@ -54,7 +54,7 @@ WARN_WINDOW_TIMES = 5.0
 MAX_STRAIN_PER_STEP = 0.05
 
 #: Diagnostics :func:`esmc.simulate` can measure (``measure=``) and the per-candidate or
-#: per-collision work each needs (``MEAS_*`` of :mod:`esmc.measure`).  The kinetic
+#: per-collision work each needs (``MEAS_*`` of :mod:`esmc.layout`).  The kinetic
 #: pressure tensor, the temperature ratios and the counters cost O(s) per step and
 #: are always kept.
 DIAGNOSTICS = {
@@ -82,7 +82,7 @@ class RunPlan:
     bin_width : float
         Width of a bin in collision times, ``bin_steps * h`` [-].
     flags : int
-        ``MEAS_*`` bit mask of what the kernels measure (:mod:`esmc.measure`).
+        ``MEAS_*`` bit mask of what the kernels measure (:mod:`esmc.layout`).
     relaxation_time : float
         Slowest velocity relaxation time :math:`\\nu\\tau` of the species
         (:func:`esmc.rates.relaxation_times`) [-].

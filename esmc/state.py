@@ -278,7 +278,7 @@ class State:
     U : ndarray (R, N, 3)
         Stored velocities; peculiar velocities are :math:`V = S(\\lambda,\\gamma)U`.
     st : ndarray (R, NST)
-        Float scalars per replica (``ST_*`` of :mod:`esmc.advance`).
+        Float scalars per replica (``ST_*`` of :mod:`esmc.layout`).
     ist : ndarray (R, NIST) int64
         Counters per replica (``IS_*``).
     carry : ndarray (R, s, s)
@@ -349,7 +349,7 @@ def _init_replicas(U, off, masses, T0, rng, seed, first_replica, sums, dim):
 
 
 def make_config(system: System, shear: float, h: float, thermostat: bool = True, measure: int = MEAS_ALL) -> np.ndarray:
-    """The run constants (``CF_*``) of :mod:`esmc.advance`; ``measure`` the ``MEAS_*`` bit mask."""
+    """The run constants (``CF_*``) of :mod:`esmc.layout`; ``measure`` the ``MEAS_*`` bit mask."""
     cfg = np.zeros(NCF)
     cfg[CF_A] = shear * system.nu_coef * np.sqrt(system.T0)  # = shear, since nu(T0) = 1
     cfg[CF_H] = h
