@@ -111,3 +111,11 @@ def test_the_spec_layer_is_shared_not_copied():
     assert gsweep.SPEC.names == ("out", "seed", "mixture", "grid", "points", "theory", "run")
     assert esweep.SPEC.names == ("out", "seed", "mixture", "grid", "points", "theory", "esmc", "run")
     assert gsweep.MARKER == esweep.ResultStore.MARKER == gsweep.ResultStore.MARKER  # the folders on disk
+
+
+def test_the_spec_layer_names_no_client():
+    """runkit.sweepspec, like the rest of runkit's engine, knows neither program (by import or by name)."""
+    from pathlib import Path
+
+    text = (Path(sweepspec.__file__)).read_text()
+    assert "granvisc" not in text and "esmc" not in text
