@@ -193,11 +193,11 @@ MUTANTS = [
 
 # ---------------------------------------------------------------------- appended (issue 19: esmc, sweeps)
 #: The default-suite checks of the extrapolation fit (esmc.estimate.fit_a2) against an exact line and numpy.polyfit.
-ESMC_FIT = ["tests/test_esmc_validation.py::test_extrapolate_fit_recovers_an_exact_line_in_a_star_squared",
-            "tests/test_esmc_validation.py::test_extrapolate_fit_is_least_squares_with_inverse_variance_weights_of_the_group_means"]
+ESMC_FIT = ["tests/esmc/test_esmc_validation.py::test_extrapolate_fit_recovers_an_exact_line_in_a_star_squared",
+            "tests/esmc/test_esmc_validation.py::test_extrapolate_fit_is_least_squares_with_inverse_variance_weights_of_the_group_means"]
 #: The default-suite checks of the theory sweep's block keys.
-SWEEP_KEYS = ["tests/test_sweep.py::test_a_resumed_free_cooling_sweep_does_not_reuse_driven_blocks",
-              "tests/test_sweep.py::test_the_theory_sweep_block_key_changes_with_every_option_that_changes_a_number"]
+SWEEP_KEYS = ["tests/runkit/test_sweep.py::test_a_resumed_free_cooling_sweep_does_not_reuse_driven_blocks",
+              "tests/runkit/test_sweep.py::test_the_theory_sweep_block_key_changes_with_every_option_that_changes_a_number"]
 STAGES = STAGES + ("theory sweep",)
 MUTANTS += [
     _m("sim-estimator-extrapolation-in-a-not-a2", "estimator", "esmc/estimate.py",

@@ -7,7 +7,7 @@ import ast
 import re
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ESMC = sorted((ROOT / "esmc").glob("*.py"))
 LAYOUT = re.compile(r"^(CF|ST|IS|PR|A|M|Q|P|S|MEAS)_[A-Z0-9_]+$|^N(CF|ST|IST|PAIR|ACC|SUM)$")
 
