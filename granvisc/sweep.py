@@ -276,19 +276,12 @@ def theory_sweep(base: dict, grid: dict, *, thermostat: str = _defaults.THERMOST
         that cannot be swept, ``chunk < 1``, a bad thermostat.
     """
     from . import _engine
-    from .viscosity import SONINE_RTOL, THERMOSTATS, _cumulant_order, check_sonine
+    from .defaults import SONINE_RTOL
+    from .request import cumulants_value, parse_cumulants, parse_sonine, parse_thermostat
 
-    if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
-        raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
-    if _cumulant_order(cumulants):
-        from .sonine import _order_of
-
-        cumulants = _order_of(cumulants)
-        if cumulants == 2:
-            cumulants = True
-    else:
-        cumulants = strict_bool(cumulants, "cumulants", strings=False)
-    sonine, rtol = check_sonine(sonine, SONINE_RTOL if rtol is None else rtol)
+    thermostat = parse_thermostat(thermostat)
+    cumulants = cumulants_value(parse_cumulants(cumulants))  # False, True (a_2 only) or K >= 3, as Result carries it
+    sonine, rtol = parse_sonine(sonine, SONINE_RTOL if rtol is None else rtol)
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk < 1:
         raise ValueError(f"chunk must be an integer >= 1 (grid points per task); got {chunk!r}")
     contact = base.get("contact")

@@ -108,8 +108,7 @@ ENTRY_POINTS = {
     "request.make_request": (_call_make_request,
                              ("thermostat", "cumulants", "sonine", "rtol", "engine", "on_failure")),
     "esmc.theory.theory_values": (_call_theory_column, ("cumulants", "sonine", "rtol", "engine", "on_failure")),
-    # granvisc.sweep parses its own cumulants (strict_bool) until it calls granvisc.request: not listed for them
-    "sweep.theory_grid": (_call_theory_grid, ("thermostat", "sonine", "rtol")),
+    "sweep.theory_grid": (_call_theory_grid, ("thermostat", "cumulants", "sonine", "rtol")),
 }
 
 CASES = [(name, p, v) for name, (_, params) in ENTRY_POINTS.items() for p in params for v in BAD[p][1]
