@@ -1,7 +1,10 @@
-"""``python -m derivations``: regenerate granvisc/_generated; ``--check``: fail if it is stale.
+"""``python -m derivations``: regenerate the stale modules of granvisc/_generated; ``--check``: fail if any is stale.
 
-``--check`` uses the standard library only (hashes in the file headers);
-``--verify`` re-runs the derivations in memory and compares the text (needs SymPy).
+Each generated module has its own inputs hash (its derivation sources, the generator
+version and its parameters; ``derivations/_manifest.py``), so only the modules whose
+derivations changed are re-derived.  ``--check`` uses the standard library only (hashes
+in the file headers); ``--verify`` re-runs every derivation in memory and compares the
+text (needs SymPy; slow); ``--all`` regenerates every module.
 """
 
 import argparse
@@ -15,26 +18,33 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m derivations", description=__doc__)
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--check", action="store_true", help="exit 1 if the generated code is stale or edited (fast, no SymPy)")
-    g.add_argument("--verify", action="store_true", help="re-derive in memory and compare with the committed files (slow)")
+    g.add_argument("--verify", action="store_true", help="re-derive every module in memory and compare with the committed files (slow)")
+    g.add_argument("--all", action="store_true", help="regenerate every module, stale or not")
     args = ap.parse_args(argv)
+    n_mod, n_files = len(_manifest.MODULES), len(_manifest.TARGETS)
     if args.check:
         problems = _manifest.check()
         for p in problems:
             print(p, file=sys.stderr)
         if not problems:
-            print(f"generated code is current ({len(_manifest.TARGETS)} files)")
+            print(f"generated code is current ({n_mod} modules, {n_files} files)")
         return 1 if problems else 0
-    from . import codegen
+    if not args.verify and not args.all and not _manifest.stale():
+        print(f"all {n_mod} generated modules are current; nothing regenerated")
+        return 0
+    from . import generate  # imports SymPy
 
     t = time.perf_counter()
     if args.verify:
-        bad = codegen.verify()
+        bad = generate.verify()
         for name in bad:
             print(f"granvisc/_generated/{name}: differs from a fresh derivation", file=sys.stderr)
         print(f"verified in {time.perf_counter() - t:.1f} s")
         return 1 if bad else 0
-    changed = codegen.write()
-    print(f"derived and rendered in {time.perf_counter() - t:.1f} s; "
+    stale = _manifest.MODULES if args.all else list(_manifest.stale())
+    print(("regenerating every module: " if args.all else "stale: ") + ", ".join(s.stem for s in stale), flush=True)
+    _, changed = generate.regenerate(everything=args.all)
+    print(f"derived and rendered {len(stale)} of {n_mod} modules in {time.perf_counter() - t:.1f} s; "
           + (f"rewrote {', '.join(changed)}" if changed else "nothing changed"))
     return 0
 

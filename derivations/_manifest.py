@@ -1,67 +1,119 @@
-"""What the generated code depends on, and how its headers are read (standard library only).
+"""What each generated module is built from, and how its header is read (standard library only).
 
 ``python -m derivations --check`` must run without SymPy (it runs in hooks and
-CI before anything heavy is imported), so the hashing and the header format
-live here, apart from the derivations themselves.
+CI before anything heavy is imported), so the list of generated modules, the
+hashing and the header format live here, apart from the derivations themselves.
+
+One inputs hash per generated module (:func:`inputs_hash`): the SHA-256 of the
+generator version (:data:`GENERATOR_VERSION`), the module's :class:`Target` (its
+emitter, kind and dimension) and the names and contents of the derivation sources
+it is built from (:func:`sources`: its emitter and every module of ``derivations/``
+that the emitter imports, directly or not, found by parsing the imports).  A change
+to :mod:`derivations.sonine` makes the Sonine-order modules stale and leaves the
+first-Sonine kernel's modules current; ``python -m derivations`` regenerates only
+the stale ones.
 """
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 OUT_DIR = ROOT / "granvisc" / "_generated"
 
-#: derivation sources whose content determines the generated code (one list for every generated module)
-SOURCES = (
-    "symbols.py",
-    "dimension.py",
-    "angular.py",
-    "gaussian.py",
-    "collision.py",
-    "homogeneous.py",
-    "viscosity.py",
-    "monodisperse.py",
-    "sonine.py",
-    "sonine_enskog.py",
-    "codegen.py",
-    "emit_kernel.py",
-    "emit_sonine.py",
-    "_manifest.py",
+#: version of the renderer's output format: bump it when a change outside the derivation sources
+#: (this file's header format, say) must make every generated module stale
+GENERATOR_VERSION = 2
+
+#: modules of derivations/ that no generated module is built from, even where they are imported
+#: (this checker; the package docstring)
+NOT_SOURCES = frozenset({"_manifest", "__init__", "__main__"})
+
+
+@dataclass(frozen=True)
+class Target:
+    """One generated module and its ``_mp`` twin: ``<emitter>.module(kind, dimension)`` renders it."""
+
+    stem: str
+    #: the module of derivations/ whose ``module(kind, dimension)`` returns its codegen.Module
+    emitter: str
+    kind: str
+    dimension: int
+
+    @property
+    def files(self) -> tuple:
+        return (f"{self.stem}.py", f"{self.stem}_mp.py")
+
+    def about(self) -> str:
+        """The header's module line (part of the inputs hash)."""
+        return (f"{self.stem} = derivations.{self.emitter}.module({self.kind!r}, dimension={self.dimension}); "
+                f"generator version {GENERATOR_VERSION}")
+
+
+#: every generated module: the first-Sonine kernel's (d = 3, then the hard-disk twins) and the Sonine-order ones
+MODULES = (
+    Target("pairs", "emit_kernel", "pairs", 3),
+    Target("fast", "emit_kernel", "fast", 3),
+    Target("monodisperse", "emit_kernel", "monodisperse", 3),
+    Target("pairs_d2", "emit_kernel", "pairs", 2),
+    Target("fast_d2", "emit_kernel", "fast", 2),
+    Target("monodisperse_d2", "emit_kernel", "monodisperse", 2),
+    Target("sonine", "emit_sonine", "sonine", 3),
+    Target("sonine_enskog", "emit_sonine", "sonine_enskog", 3),
+    Target("sonine_d2", "emit_sonine", "sonine", 2),
+    Target("sonine_enskog_d2", "emit_sonine", "sonine_enskog", 2),
 )
 
-#: generated modules (relative to OUT_DIR): the first-Sonine kernel's and the Sonine-order ones
-TARGETS = (
-    "pairs.py",
-    "pairs_mp.py",
-    "fast.py",
-    "fast_mp.py",
-    "monodisperse.py",
-    "monodisperse_mp.py",
-    "pairs_d2.py",
-    "pairs_d2_mp.py",
-    "fast_d2.py",
-    "fast_d2_mp.py",
-    "monodisperse_d2.py",
-    "monodisperse_d2_mp.py",
-    "sonine.py",
-    "sonine_mp.py",
-    "sonine_enskog.py",
-    "sonine_enskog_mp.py",
-    "sonine_d2.py", "sonine_d2_mp.py", "sonine_enskog_d2.py", "sonine_enskog_d2_mp.py",
-)
+#: generated files (relative to OUT_DIR)
+TARGETS = tuple(name for t in MODULES for name in t.files)
 
 HEADER_RE = re.compile(r"^# (inputs|content)-sha256: ([0-9a-f]{64})$", re.M)
 BODY_MARK = "# ---- end of header ----\n"
 
 
-def inputs_hash() -> str:
-    """SHA-256 over the names and contents of :data:`SOURCES`."""
+def _imported(name: str, here: Path) -> set:
+    """The modules of derivations/ that ``derivations/<name>.py`` imports (anywhere in the file)."""
+    tree = ast.parse((here / f"{name}.py").read_text(), filename=f"{name}.py")
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level == 1 or (node.level == 0 and (node.module or "").split(".")[0] == "derivations"):
+                parts = (node.module or "").split(".")
+                parts = parts[1:] if node.level == 0 else parts
+                if parts and parts[0]:
+                    found.add(parts[0])
+                else:  # from . import a, b
+                    found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                parts = alias.name.split(".")
+                if parts[0] == "derivations" and len(parts) > 1:
+                    found.add(parts[1])
+    return {m for m in found if (here / f"{m}.py").exists()} - NOT_SOURCES
+
+
+def sources(target: Target, here: Path | None = None) -> tuple:
+    """File names (in derivations/) that ``target`` is built from: its emitter and all it imports, sorted."""
+    here = HERE if here is None else here
+    seen, todo = set(), [target.emitter]
+    while todo:
+        name = todo.pop()
+        if name not in seen:
+            seen.add(name)
+            todo.extend(_imported(name, here) - seen)
+    return tuple(sorted(f"{m}.py" for m in seen))
+
+
+def inputs_hash(target: Target) -> str:
+    """SHA-256 over the generator version, ``target`` and the names and contents of its :func:`sources`."""
     h = hashlib.sha256()
-    for name in SOURCES:
+    h.update(f"{target.about()}\0".encode())
+    for name in sources(target):
         h.update(name.encode())
         h.update(b"\0")
         h.update((HERE / name).read_bytes())
@@ -86,23 +138,37 @@ def read_hashes(text: str) -> dict:
     return dict(HEADER_RE.findall(head))
 
 
-def check() -> list[str]:
-    """Problems with the committed generated code (empty list: current)."""
+def problems_of(target: Target) -> list[str]:
+    """What is wrong with the committed files of ``target`` (empty list: current)."""
     problems = []
-    want = inputs_hash()
-    for name in TARGETS:
+    want = inputs_hash(target)
+    for name in target.files:
         path = OUT_DIR / name
+        rel = path.relative_to(ROOT)
         if not path.exists():
-            problems.append(f"{path.relative_to(ROOT)}: missing (run python -m derivations)")
+            problems.append(f"{rel}: missing (run python -m derivations)")
             continue
         text = path.read_text()
         hashes = read_hashes(text)
         _, body = split(text)
         if hashes.get("inputs") != want:
-            problems.append(
-                f"{path.relative_to(ROOT)}: stale: derivation sources changed since it was generated "
-                "(run python -m derivations)"
-            )
+            problems.append(f"{rel}: stale: its derivation sources ({', '.join(sources(target))}) or its "
+                            "generator changed since it was generated (run python -m derivations)")
         if hashes.get("content") != content_hash(body):
-            problems.append(f"{path.relative_to(ROOT)}: edited by hand (content hash mismatch)")
+            problems.append(f"{rel}: edited by hand (content hash mismatch)")
     return problems
+
+
+def stale() -> dict:
+    """{target: its problems} for every generated module that is missing, stale or edited."""
+    out = {}
+    for target in MODULES:
+        problems = problems_of(target)
+        if problems:
+            out[target] = problems
+    return out
+
+
+def check() -> list[str]:
+    """Problems with the committed generated code (empty list: current)."""
+    return [p for problems in stale().values() for p in problems]

@@ -1,4 +1,4 @@
-"""Write the numeric modules of ``granvisc/_generated`` from the derivations: the one code generator.
+"""Render derived SymPy expressions as the numeric modules of ``granvisc/_generated``: the one renderer.
 
 Each generated function is a straight-line translation of derived SymPy
 expressions after common-subexpression elimination.  Two renderings of the same
@@ -11,31 +11,38 @@ expressions are written:
   ``mpmath`` (the tests evaluate it at 50 digits to measure the float code's
   rounding error).
 
-What is emitted is listed in :data:`MODULES`: the first-Sonine modules
-(:mod:`derivations.emit_kernel`) and the Sonine-order modules
-(:mod:`derivations.emit_sonine`).  Every generated function carries the names of
-its outputs (:attr:`Function.names`), written into the module as ``OUTPUTS``
-(function name -> output names, in return order); the kernels unpack by those
-names (``tests/test_kernel_names.py`` ties them).
+This module knows nothing of what is emitted: the emitters
+(:mod:`derivations.emit_kernel`, :mod:`derivations.emit_sonine`) build the
+:class:`Function` s and :class:`Module` s from the derivations and import this
+module (never the other way round); :mod:`derivations.generate` writes them, the
+modules listed in :data:`derivations._manifest.MODULES`.  Every generated function
+carries the names of its outputs (:attr:`Function.names`), written into the module
+as ``OUTPUTS`` (function name -> output names, in return order); the kernels unpack
+by those names (``tests/test_kernel_names.py`` ties them).
 
-Half-integer powers are rewritten as integer powers of square roots computed
-once at the top of the function (``sqrt`` is far cheaper than ``pow``).  A file
-is rewritten only when its content changes; its header holds the SHA-256 of
-the derivation sources (:data:`derivations._manifest.SOURCES`) and of its own
-body, which ``python -m derivations --check`` verifies without SymPy.
+Readable lines.  Half-integer powers are rewritten as integer powers of square roots
+computed once at the top of the function (``sqrt`` is far cheaper than ``pow``);
+common subexpressions become the temporaries ``x0, x1, ...`` (``sympy.cse``); a
+statement still longer than :data:`MAX_LINE` characters (the nested Horner
+polynomials of the Sonine modules) is cut into the temporaries ``t0, t1, ...``,
+each a subtree of the statement's own syntax tree (:func:`_split`), and the
+outputs of a function are assigned to their ``OUTPUTS`` names before the
+``return``.  Hoisting a subtree into a name leaves every operation and its order
+as it was, so the numbers are bit for bit those of the unsplit expression.
 """
 
 from __future__ import annotations
 
+import ast
 import inspect
+import keyword
+import re
 import textwrap
 from dataclasses import dataclass
 from typing import Callable
 
 import sympy as sp
 from sympy.printing.pycode import MpmathPrinter, PythonCodePrinter
-
-from runkit.files import atomic_write_text
 
 from . import _manifest as M
 
@@ -127,24 +134,99 @@ def _sqrt_atoms(exprs, given=()):
     return out, [(sym, base) for base, sym in table.items()]
 
 
+#: longest line of a generated file (code, docstrings and header): statements are cut below it
+MAX_LINE = 200
+_INDENT = " " * 4
+_IDENT = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _hoistable(node) -> bool:
+    """A subtree worth a name of its own (not a name, a constant or a negated constant)."""
+    if isinstance(node, (ast.Name, ast.Constant)):
+        return False
+    return not (isinstance(node, ast.UnaryOp) and isinstance(node.operand, (ast.Name, ast.Constant)))
+
+
+def _split(text: str, width: int, fresh) -> tuple:
+    """Cut the Python expression ``text`` into ([(name, expression), ...], rest), each at most ``width`` long.
+
+    Bottom up, a node that is still too long after its children were cut gives its
+    largest child a name (``fresh()``), assigned before the statement.  Only whole
+    subtrees of the parsed expression move, so the parser's grouping, every
+    operation and its order are kept: the same floats (or mpf) come out.
+    """
+    assigns = []
+
+    def shrink(node):
+        for field, value in ast.iter_fields(node):
+            if isinstance(value, ast.expr):
+                setattr(node, field, shrink(value))
+            elif isinstance(value, list):
+                value[:] = [shrink(v) if isinstance(v, ast.expr) else v for v in value]
+        while len(ast.unparse(node)) > width:
+            kids = [(len(ast.unparse(v)), field, i) for field, v in ast.iter_fields(node)
+                    for i, v in (enumerate(v) if isinstance(v, list) else [(None, v)])
+                    if isinstance(v, ast.expr) and _hoistable(v)]
+            if not kids:  # pragma: no cover - only names and constants left (no generated statement does this)
+                break
+            _, field, i = max(kids, key=lambda k: k[0])
+            child = getattr(node, field) if i is None else getattr(node, field)[i]
+            name = fresh()
+            assigns.append((name, ast.unparse(child)))
+            if i is None:
+                setattr(node, field, ast.Name(name, ast.Load()))
+            else:
+                getattr(node, field)[i] = ast.Name(name, ast.Load())
+        return node
+
+    tree = shrink(ast.parse(text, mode="eval").body)
+    return assigns, ast.unparse(tree)
+
+
+def _statements(target: str, text: str, fresh) -> list:
+    """``target = text`` as lines of at most :data:`MAX_LINE` characters (temporaries first)."""
+    width = MAX_LINE - len(_INDENT) - len(max(target, "t99999", key=len)) - len(" = ")
+    assigns, rest = _split(text, width, fresh)
+    return [f"{_INDENT}{name} = {e}" for name, e in assigns + [(target, rest)]]
+
+
 def render(fn: Function, printer) -> str:
     root_syms = [(base, sp.Symbol(py, positive=True)) for base, py in fn.roots]
     outs, sqrts = _sqrt_atoms(fn.outputs, root_syms)
     repl, reduced = sp.cse(outs, symbols=sp.numbered_symbols("x"), optimizations="basic")
     args = ", ".join([py for _, py in fn.args] + [py for _, py in fn.roots])
     rename = {sym: sp.Symbol(py) for sym, py in fn.args}
-    lines = [f"def {fn.name}({args}):", textwrap.indent('"""' + inspect.cleandoc(fn.doc) + '\n"""', "    ")]
-    for name, e in fn.prelude:
-        lines.append(f"    {name} = {printer.doprint(sp.sympify(e).xreplace(rename))}")
-    for sym, base in sqrts:
-        lines.append(f"    {sym} = sqrt({printer.doprint(base.xreplace(rename))})")
-    for sym, e in repl:
-        lines.append(f"    {sym} = {printer.doprint(e.xreplace(rename))}")
-    if len(reduced) == 1:
-        lines.append(f"    return {printer.doprint(reduced[0].xreplace(rename))}")
+    statements = [(name, printer.doprint(sp.sympify(e).xreplace(rename))) for name, e in fn.prelude]
+    statements += [(str(sym), f"sqrt({printer.doprint(base.xreplace(rename))})") for sym, base in sqrts]
+    statements += [(str(sym), printer.doprint(e.xreplace(rename))) for sym, e in repl]
+    results = [printer.doprint(e.xreplace(rename)) for e in reduced]
+    used = set(_IDENT.findall(" ".join([args, *(n for n, _ in statements), *(t for _, t in statements), *results])))
+    counter = iter(range(10**6))
+
+    def fresh():
+        while (name := f"t{next(counter)}") in used:
+            pass
+        used.add(name)
+        return name
+
+    lines = [f"def {fn.name}({args}):", textwrap.indent('"""' + inspect.cleandoc(fn.doc) + '\n"""', _INDENT)]
+    for name, text in statements:
+        lines += _statements(name, text, fresh)
+    if len(results) == 1:
+        assigns, rest = _split(results[0], MAX_LINE - len(_INDENT) - len("return "), fresh)
+        lines += [f"{_INDENT}{name} = {e}" for name, e in assigns] + [f"{_INDENT}return {rest}"]
     else:
-        body = ",\n        ".join(printer.doprint(e.xreplace(rename)) for e in reduced)
-        lines.append(f"    return (\n        {body},\n    )")
+        # every output under its OUTPUTS name, then the tuple of names
+        names = list(fn.names) if len(fn.names) == len(results) else []
+        if not names or used & set(names) or any(keyword.iskeyword(n) for n in names):
+            names = [fresh() for _ in results]
+        for name, text in zip(names, results):
+            lines += _statements(name, text, fresh)
+        used.update(names)
+        lines.append(f"{_INDENT}return (")
+        lines += textwrap.wrap(", ".join(names) + ",", MAX_LINE, initial_indent=2 * _INDENT,
+                               subsequent_indent=2 * _INDENT, break_on_hyphens=False)
+        lines.append(f"{_INDENT})")
     return "\n".join(lines) + "\n"
 
 
@@ -163,46 +245,29 @@ def _outputs_table(fns) -> str:
     return "#: output names of every function, in return order\nOUTPUTS = {\n" + "\n".join(rows) + "\n}\n"
 
 
-# ----------------------------------------------------------------- what to emit
-def modules() -> list:
-    """Every generated module (imports the derivations)."""
-    from . import emit_kernel as K
-    from . import emit_sonine as S
-
-    return [
-        Module("pairs", "Pair collision integrals of the homogeneous state and of the shear viscosity.",
-               K.pair_functions),
-        Module("fast", "Combined pair functions used by the kernel (same integrals, shared subexpressions).",
-               K.fast_functions),
-        Module("monodisperse", "Closed forms for one species (reduced units (60)-(61)).", K.monodisperse_functions),
-        # hard disks (d = 2): the same derivations at d = 2, same function names and outputs
-        Module("pairs_d2", "Pair collision integrals of hard disks (d = 2): homogeneous state and shear viscosity.",
-               lambda: K.pair_functions(2)),
-        Module("fast_d2", "Combined pair functions of hard disks (d = 2) used by the kernel.",
-               lambda: K.fast_functions(2)),
-        Module("monodisperse_d2", "Closed forms for one species of hard disks (d = 2).",
-               lambda: K.monodisperse_functions(2)),
-        *S.sonine_modules(),  # sonine, sonine_enskog (d = 3), sonine_d2, sonine_enskog_d2 (d = 2)
-    ]
-
-
 _RENDERED_FOR = {"math": "float64 (plain Python / Numba nopython)", "numpy": "float64 (NumPy; floats or arrays)"}
 
 
-def _header(inputs, body, rendered_for):
-    return (
-        "# " + "-" * 76 + "\n"
-        "# GENERATED by `python -m derivations` -- do not edit by hand.\n"
-        "# derivation sources: " + ", ".join(f"derivations/{s}" for s in M.SOURCES) + "\n"
-        f"# inputs-sha256: {inputs}\n"
-        f"# content-sha256: {M.content_hash(body)}\n"
-        f"# rendered for: {rendered_for}\n"
-        "# " + "-" * 76 + "\n" + M.BODY_MARK
-    )
+def _header(inputs, body, rendered_for, about="", sources=()):
+    """The comment block above :data:`derivations._manifest.BODY_MARK` (hashes read by ``--check``)."""
+    rows = ["GENERATED by `python -m derivations` -- do not edit by hand."]
+    if about:
+        rows.append(f"module: {about}")
+    if sources:
+        rows.append("derivation sources (with the module line and the generator version, the inputs hash):")
+        rows += textwrap.wrap(", ".join(f"derivations/{s}" for s in sources), 96, initial_indent="  ",
+                              subsequent_indent="  ", break_on_hyphens=False)
+    rows += [f"inputs-sha256: {inputs}", f"content-sha256: {M.content_hash(body)}", f"rendered for: {rendered_for}"]
+    rule = "# " + "-" * 76 + "\n"
+    return rule + "".join(f"# {r}\n" for r in rows) + rule + M.BODY_MARK
 
 
-def build_module(mod: Module, inputs: str) -> dict:
-    """{file name: text} of one module and its ``_mp`` twin."""
+def build_module(mod: Module, inputs: str, about: str = "", sources: tuple = ()) -> dict:
+    """{file name: text} of one module and its ``_mp`` twin.
+
+    ``inputs`` is the module's inputs hash and ``about``, ``sources`` what the header says it
+    covers (:func:`derivations._manifest.inputs_hash`, :meth:`derivations._manifest.Target.about`).
+    """
     fns = mod.make()
     files = {}
     consts = mod.constants()
@@ -216,39 +281,5 @@ def build_module(mod: Module, inputs: str) -> dict:
             + "\n\n".join(render(f, printer) for f in fns)
         )
         rendered_for = "mpmath (exact rational constants)" if mp else _RENDERED_FOR[mod.backend]
-        files[f"{mod.stem}{'_mp' if mp else ''}.py"] = _header(inputs, body, rendered_for) + body
+        files[f"{mod.stem}{'_mp' if mp else ''}.py"] = _header(inputs, body, rendered_for, about, sources) + body
     return files
-
-
-def build() -> dict:
-    """{file name: text} of every generated module (runs the derivations)."""
-    inputs = M.inputs_hash()
-    files = {}
-    for mod in modules():
-        files.update(build_module(mod, inputs))
-    if sorted(files) != sorted(M.TARGETS):
-        raise AssertionError(f"derivations._manifest.TARGETS {sorted(M.TARGETS)} != the generated files {sorted(files)}")
-    return files
-
-
-def write(files=None) -> list:
-    """Write the generated modules; returns the names of files that changed."""
-    files = build() if files is None else files
-    M.OUT_DIR.mkdir(parents=True, exist_ok=True)
-    init = M.OUT_DIR / "__init__.py"
-    if not init.exists():
-        atomic_write_text(init, '"""Generated numeric code (see derivations/codegen.py). Do not edit."""\n')
-    changed = []
-    for name, text in files.items():
-        path = M.OUT_DIR / name
-        if path.exists() and path.read_text() == text:
-            continue
-        atomic_write_text(path, text)
-        changed.append(name)
-    return changed
-
-
-def verify() -> list:
-    """Regenerate in memory and list committed files whose text differs (slow: runs SymPy)."""
-    files = build()
-    return [name for name, text in files.items() if not (M.OUT_DIR / name).exists() or (M.OUT_DIR / name).read_text() != text]

@@ -15,7 +15,7 @@ import sympy as sp
 from . import homogeneous as H
 from . import monodisperse as Mo
 from . import viscosity as V
-from .codegen import Function, _sqrt_atoms
+from .codegen import Function, Module, _sqrt_atoms
 from .symbols import alpha, b1, b2, mu
 
 #: output names of the first-Sonine pair functions (what the kernel unpacks, by these names)
@@ -359,3 +359,28 @@ def monodisperse_functions(d=3):
             "    kappa = xi/zeta: 1 driven (Gaussian thermostat), 0 free cooling.",
         ),
     ]), monodisperse=True)
+
+
+#: the modules this file emits: kind -> (docstring at d = 3, at d = 2, the functions' builder)
+KINDS = {
+    "pairs": ("Pair collision integrals of the homogeneous state and of the shear viscosity.",
+              "Pair collision integrals of hard disks (d = 2): homogeneous state and shear viscosity.",
+              pair_functions),
+    "fast": ("Combined pair functions used by the kernel (same integrals, shared subexpressions).",
+             "Combined pair functions of hard disks (d = 2) used by the kernel.",
+             fast_functions),
+    "monodisperse": ("Closed forms for one species (reduced units (60)-(61)).",
+                     "Closed forms for one species of hard disks (d = 2).",
+                     monodisperse_functions),
+}
+
+
+def module(kind: str, dimension: int) -> Module:
+    """The :class:`derivations.codegen.Module` ``kind`` (a key of :data:`KINDS`) at ``dimension`` (3 or 2).
+
+    Same function names and outputs in both dimensions; the d = 2 stem ends in ``_d2``.
+    """
+    doc3, doc2, make = KINDS[kind]
+    if dimension == 3:
+        return Module(kind, doc3, make)
+    return Module(f"{kind}_d{dimension}", doc2, lambda: make(dimension))

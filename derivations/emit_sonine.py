@@ -20,11 +20,13 @@ polynomial in A whose coefficients are Horner polynomials in theta.
 
 from __future__ import annotations
 
+from functools import partial
+
 import sympy as sp
 
 from . import sonine as S
 from . import sonine_enskog as SE
-from .codegen import Function
+from .codegen import Function, Module
 from .symbols import alpha, b1, b2, mu
 
 #: largest order of the one-species elastic table (Pekeris-Alterman check needs > NMAX)
@@ -242,18 +244,18 @@ ENSKOG_DOC_D2 = ("Enskog shift terms at Sonine order N and the homogeneous-state
                  "a_2..a_K\nfor hard disks, d = 2 (derivations/sonine_enskog.py).")
 
 
-def sonine_modules():
-    """The Sonine-order :class:`derivations.codegen.Module` s: d = 3 (``sonine``, ``sonine_enskog``), then d = 2.
+def module(kind: str, dimension: int) -> Module:
+    """The Sonine-order :class:`derivations.codegen.Module` ``kind`` ("sonine" or "sonine_enskog") at ``dimension``.
 
-    For :func:`derivations.codegen.modules`; the d = 3 entries are the ones it lists today.
+    d = 3: ``sonine``, ``sonine_enskog``; d = 2: ``sonine_d2``, ``sonine_enskog_d2``.
     """
-    from functools import partial
-
-    from .codegen import Module
-
-    return [
-        Module("sonine", MODULE_DOC, sonine_functions, "numpy", sonine_constants),
-        Module("sonine_enskog", ENSKOG_DOC, enskog_functions, "numpy", enskog_constants),
-        Module("sonine_d2", MODULE_DOC_D2, partial(sonine_functions, 2), "numpy", partial(sonine_constants, 2)),
-        Module("sonine_enskog_d2", ENSKOG_DOC_D2, partial(enskog_functions, 2), "numpy", partial(enskog_constants, 2)),
-    ]
+    d = dimension
+    if kind == "sonine":
+        doc = MODULE_DOC if d == 3 else MODULE_DOC_D2
+        make, consts = partial(sonine_functions, d), partial(sonine_constants, d)
+    elif kind == "sonine_enskog":
+        doc = ENSKOG_DOC if d == 3 else ENSKOG_DOC_D2
+        make, consts = partial(enskog_functions, d), partial(enskog_constants, d)
+    else:
+        raise ValueError(f"kind must be 'sonine' or 'sonine_enskog', got {kind!r}")
+    return Module(kind if d == 3 else f"{kind}_d{d}", doc, make, "numpy", consts)

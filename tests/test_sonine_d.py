@@ -518,9 +518,8 @@ def test_d3_modules_are_todays_bodies():  # ~100 s: the d = 3 Sonine modules fro
     from derivations import _manifest, codegen
     from derivations import emit_sonine as ES
 
-    mods = {m.stem: m for m in ES.sonine_modules()}
     for stem in ("sonine", "sonine_enskog"):
-        files = codegen.build_module(mods[stem], "0" * 64)
+        files = codegen.build_module(ES.module(stem, 3), "0" * 64)
         for name, text in files.items():
             committed = (_manifest.OUT_DIR / name).read_text()
             assert _manifest.split(text)[1] == _manifest.split(committed)[1], name
