@@ -20,6 +20,7 @@ import ast
 import hashlib
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -78,7 +79,13 @@ BODY_MARK = "# ---- end of header ----\n"
 
 def _imported(name: str, here: Path) -> set:
     """The modules of derivations/ that ``derivations/<name>.py`` imports (anywhere in the file)."""
-    tree = ast.parse((here / f"{name}.py").read_text(), filename=f"{name}.py")
+    return {m for m in _imported_names((here / f"{name}.py").read_text()) if (here / f"{m}.py").exists()} - NOT_SOURCES
+
+
+@lru_cache(maxsize=None)
+def _imported_names(text: str) -> frozenset:
+    """Names of ``derivations`` modules imported by the source ``text`` (relative or absolute imports)."""
+    tree = ast.parse(text)
     found = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
@@ -94,7 +101,7 @@ def _imported(name: str, here: Path) -> set:
                 parts = alias.name.split(".")
                 if parts[0] == "derivations" and len(parts) > 1:
                     found.add(parts[1])
-    return {m for m in found if (here / f"{m}.py").exists()} - NOT_SOURCES
+    return frozenset(found)
 
 
 def sources(target: Target, here: Path | None = None) -> tuple:
