@@ -25,7 +25,8 @@ computed once at the top of the function (``sqrt`` is far cheaper than ``pow``);
 common subexpressions become the temporaries ``x0, x1, ...`` (``sympy.cse``); a
 statement still longer than :data:`MAX_LINE` characters (the nested Horner
 polynomials of the Sonine modules) is cut into the temporaries ``t0, t1, ...``,
-each a subtree of the statement's own syntax tree (:func:`_split`), and the
+each a subtree of the statement's own syntax tree (:func:`_split`; a name is reused
+once its piece is read, :class:`_Temps`), and the
 outputs of a function are assigned to their ``OUTPUTS`` names before the
 ``return``.  Hoisting a subtree into a name leaves every operation and its order
 as it was, so the numbers are bit for bit those of the unsplit expression.
@@ -147,13 +148,45 @@ def _hoistable(node) -> bool:
     return not (isinstance(node, ast.UnaryOp) and isinstance(node.operand, (ast.Name, ast.Constant)))
 
 
-def _split(text: str, width: int, fresh) -> tuple:
+class _Temps:
+    """Names ``t0, t1, ...`` for the pieces of cut statements, each used once and then free again.
+
+    A piece is read by exactly one later statement; after that its name is given back and
+    reused (``t0 = A * (t0 + ...)`` continues a Horner chain), so a NumPy function keeps a
+    few temporary arrays alive, not hundreds.  Names already in ``used`` are skipped.
+    """
+
+    def __init__(self, used):
+        self.used, self.free, self.live, self._next = set(used), [], set(), 0
+
+    def take(self) -> str:
+        if self.free:
+            self.free.sort(reverse=True)
+            name = self.free.pop()  # the smallest free name
+        else:
+            while (name := f"t{self._next}") in self.used:
+                self._next += 1
+            self._next += 1
+            self.used.add(name)
+        self.live.add(name)
+        return name
+
+    def give(self, node) -> None:
+        """Free the live temporaries that ``node`` (an expression tree) reads."""
+        for n in ast.walk(node):
+            if isinstance(n, ast.Name) and n.id in self.live:
+                self.live.remove(n.id)
+                self.free.append(n.id)
+
+
+def _split(text: str, width: int, temps: _Temps) -> tuple:
     """Cut the Python expression ``text`` into ([(name, expression), ...], rest), each at most ``width`` long.
 
     Bottom up, a node that is still too long after its children were cut gives its
-    largest child a name (``fresh()``), assigned before the statement.  Only whole
+    largest child a name (``temps.take()``), assigned before the statement.  Only whole
     subtrees of the parsed expression move, so the parser's grouping, every
-    operation and its order are kept: the same floats (or mpf) come out.
+    operation and its order are kept: the same floats (or mpf) come out.  The
+    temporaries that ``rest`` reads are given back to ``temps``.
     """
     assigns = []
 
@@ -171,7 +204,8 @@ def _split(text: str, width: int, fresh) -> tuple:
                 break
             _, field, i = max(kids, key=lambda k: k[0])
             child = getattr(node, field) if i is None else getattr(node, field)[i]
-            name = fresh()
+            temps.give(child)  # read here, then free: the new piece may take a name it reads
+            name = temps.take()
             assigns.append((name, ast.unparse(child)))
             if i is None:
                 setattr(node, field, ast.Name(name, ast.Load()))
@@ -180,13 +214,14 @@ def _split(text: str, width: int, fresh) -> tuple:
         return node
 
     tree = shrink(ast.parse(text, mode="eval").body)
+    temps.give(tree)
     return assigns, ast.unparse(tree)
 
 
-def _statements(target: str, text: str, fresh) -> list:
+def _statements(target: str, text: str, temps: _Temps) -> list:
     """``target = text`` as lines of at most :data:`MAX_LINE` characters (temporaries first)."""
     width = MAX_LINE - len(_INDENT) - len(max(target, "t99999", key=len)) - len(" = ")
-    assigns, rest = _split(text, width, fresh)
+    assigns, rest = _split(text, width, temps)
     return [f"{_INDENT}{name} = {e}" for name, e in assigns + [(target, rest)]]
 
 
@@ -201,28 +236,23 @@ def render(fn: Function, printer) -> str:
     statements += [(str(sym), printer.doprint(e.xreplace(rename))) for sym, e in repl]
     results = [printer.doprint(e.xreplace(rename)) for e in reduced]
     used = set(_IDENT.findall(" ".join([args, *(n for n, _ in statements), *(t for _, t in statements), *results])))
-    counter = iter(range(10**6))
-
-    def fresh():
-        while (name := f"t{next(counter)}") in used:
-            pass
-        used.add(name)
-        return name
+    # every output under its OUTPUTS name, then the tuple of names (other names where those would clash)
+    names = list(fn.names) if len(fn.names) == len(results) else []
+    if len(results) > 1 and (not names or used & set(names) or any(keyword.iskeyword(n) for n in names)):
+        names = [f"out{k}" for k in range(len(results))]
+        if used & set(names):  # pragma: no cover - no generated function uses such names
+            raise AssertionError(f"{fn.name}: cannot name its outputs")
+    temps = _Temps(used | set(names))
 
     lines = [f"def {fn.name}({args}):", textwrap.indent('"""' + inspect.cleandoc(fn.doc) + '\n"""', _INDENT)]
     for name, text in statements:
-        lines += _statements(name, text, fresh)
+        lines += _statements(name, text, temps)
     if len(results) == 1:
-        assigns, rest = _split(results[0], MAX_LINE - len(_INDENT) - len("return "), fresh)
+        assigns, rest = _split(results[0], MAX_LINE - len(_INDENT) - len("return "), temps)
         lines += [f"{_INDENT}{name} = {e}" for name, e in assigns] + [f"{_INDENT}return {rest}"]
     else:
-        # every output under its OUTPUTS name, then the tuple of names
-        names = list(fn.names) if len(fn.names) == len(results) else []
-        if not names or used & set(names) or any(keyword.iskeyword(n) for n in names):
-            names = [fresh() for _ in results]
         for name, text in zip(names, results):
-            lines += _statements(name, text, fresh)
-        used.update(names)
+            lines += _statements(name, text, temps)
         lines.append(f"{_INDENT}return (")
         lines += textwrap.wrap(", ".join(names) + ",", MAX_LINE, initial_indent=2 * _INDENT,
                                subsequent_indent=2 * _INDENT, break_on_hyphens=False)

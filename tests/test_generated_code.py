@@ -179,8 +179,7 @@ def test_split_statements_compute_the_same_bits():
 
     for trial in range(40):
         text = expr(9)
-        counter = iter(range(10**6))
-        assigns, rest = codegen._split(text, 60, lambda: f"t{next(counter)}")
+        assigns, rest = codegen._split(text, 60, codegen._Temps({"a", "b", "c", "sqrt", "abs"}))
         assert len(rest) <= 60 and all(len(e) <= 60 for _, e in assigns), text
         src = "def f(a, b, c):\n" + "".join(f"    {n} = {e}\n" for n, e in assigns) + f"    return {rest}\n"
         ns = {"sqrt": math.sqrt}

@@ -6,7 +6,7 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: 37af94599b65b23be45ff96d47c01daa06cd9763f60824a5e5a88b5bc9624462
+# inputs-sha256: a55f6ad8ce40f3d1ac4ffebf8ddcb50054a8c53073caac82317c34084a2a3862
 # content-sha256: 28de8c691b3ef6bc66a30a9909af1c6aeb69390f8e1b8b0a730fca59b7a0dca8
 # rendered for: float64 (plain Python / Numba nopython)
 # ----------------------------------------------------------------------------

@@ -6,7 +6,7 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: adee56743fe309b69ece8b95c958628aa3fa9f7aaba7f40ca8c594a609d95356
+# inputs-sha256: b065f53923094bcd882490fe9b43078084fbee326d15b72cea4ae19dee184a3b
 # content-sha256: 17317fbe07a4a7f19a22c7c5cbd6906e6d2085c907411f997354dc1305f74b5d
 # rendered for: float64 (plain Python / Numba nopython)
 # ----------------------------------------------------------------------------

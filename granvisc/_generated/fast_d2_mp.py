@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: adee56743fe309b69ece8b95c958628aa3fa9f7aaba7f40ca8c594a609d95356
-# content-sha256: 660307b71af7fed5116557a9053c8f7797f19685bf55f1cb787d8eeabb2cdd2b
+# inputs-sha256: b065f53923094bcd882490fe9b43078084fbee326d15b72cea4ae19dee184a3b
+# content-sha256: 3e36d90e1b761a2454d7145a6a09e86280d485be7dfaacaac2d8794252de1837
 # rendered for: mpmath (exact rational constants)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -165,8 +165,8 @@ def homogeneous_pair(b_i, b_j, mu_ji, alpha, mu_ij, D, rb_i, rb_j, rb_ij):
     z_j = -x0 * x11 * x9 * (mpf(2) * b_j + mpf(3) * x10)
     t0 = -mpf(1) / mpf(4) * x12 * x3 * (-alpha * x16 - alpha * x18 + b_j * x25 * x4 + x13 - x16 + x17 * x25 - x18 + x20 * x26 + x20 + mpf(4) * x21 * x25 + x23 * x26 + x23 + x24 * x26 + x24)
     e0 = t0 / rb_ij
-    t1 = x10 * (-mpf(32) * b_i ** mpf(3) + mpf(216) * b_i * x13 + mpf(24) * b_j * x21 + x10 * x5 * (mpf(5) * A * x6 - mpf(16) * b_i - mpf(20) * b_j) + mpf(151) * x28)
-    e_i = mpf(1) / mpf(64) * x0 * x27 * x8 * (t1 - mpf(2) * x13 * (mpf(68) * b_i * b_j + mpf(31) * x13 + mpf(40) * x21))
+    t0 = x10 * (-mpf(32) * b_i ** mpf(3) + mpf(216) * b_i * x13 + mpf(24) * b_j * x21 + x10 * x5 * (mpf(5) * A * x6 - mpf(16) * b_i - mpf(20) * b_j) + mpf(151) * x28)
+    e_i = mpf(1) / mpf(64) * x0 * x27 * x8 * (t0 - mpf(2) * x13 * (mpf(68) * b_i * b_j + mpf(31) * x13 + mpf(40) * x21))
     e_j = mpf(3) / mpf(64) * x11 * x12 * x27 * (x10 * (mpf(2) * x10 * (mpf(5) * x10 - x14) - mpf(3) * x13) - mpf(2) * x28)
     return (
         z0, z_i, z_j, e0, e_i, e_j,

@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: 37af94599b65b23be45ff96d47c01daa06cd9763f60824a5e5a88b5bc9624462
-# content-sha256: ac93c5d8d8167a1a4d931517cdbe765b55fdb259085ce2c67ab510df74ad2b98
+# inputs-sha256: a55f6ad8ce40f3d1ac4ffebf8ddcb50054a8c53073caac82317c34084a2a3862
+# content-sha256: d33be0f615336abf2da4e8c48c9620f4c6f3c7454d93517f08209ae1b4c4c467
 # rendered for: mpmath (exact rational constants)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -153,8 +153,8 @@ def homogeneous_pair(b_i, b_j, mu_ji, alpha, mu_ij, D, rb_i, rb_j, rb_ij):
     z_j = -x0 * x11 * x9 * (mpf(2) * b_j + mpf(3) * x10)
     t0 = -mpf(4) / mpf(15) * x12 * x3 * (-alpha * x16 - alpha * x18 + b_j * x25 * x4 + x13 - x16 + x17 * x25 - x18 + x20 * x26 + x20 + mpf(4) * x21 * x25 + x23 * x26 + x23 + x24 * x26 + x24)
     e0 = t0 / rb_ij
-    t1 = x10 * (-mpf(40) * b_i ** mpf(3) + mpf(216) * b_i * x13 + mpf(12) * b_j * x21 + x10 * x5 * (mpf(5) * A * x6 - mpf(16) * b_i - mpf(20) * b_j) + mpf(155) * x28)
-    e_i = mpf(1) / mpf(60) * x0 * x27 * x8 * (t1 - mpf(2) * x13 * (mpf(76) * b_i * b_j + mpf(35) * x13 + mpf(44) * x21))
+    t0 = x10 * (-mpf(40) * b_i ** mpf(3) + mpf(216) * b_i * x13 + mpf(12) * b_j * x21 + x10 * x5 * (mpf(5) * A * x6 - mpf(16) * b_i - mpf(20) * b_j) + mpf(155) * x28)
+    e_i = mpf(1) / mpf(60) * x0 * x27 * x8 * (t0 - mpf(2) * x13 * (mpf(76) * b_i * b_j + mpf(35) * x13 + mpf(44) * x21))
     e_j = mpf(1) / mpf(20) * x11 * x12 * x27 * (x10 * (mpf(2) * x10 * (mpf(5) * x10 - x14) - mpf(3) * x13) - mpf(2) * x28)
     return (
         z0, z_i, z_j, e0, e_i, e_j,

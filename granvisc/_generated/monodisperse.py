@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: 2784070b4e6759ff4424527ce942ad7222fd917e309274d504e62440d7e62717
-# content-sha256: 9fcd081f3b64cb0346c096261eb8545b008630fee1ae6dd1095ce46f0f1acccc
+# inputs-sha256: ded8e747c2e65eb8ef23e2bf7bf5e3dd70ed827e84416e34b1f0dfa7c7220709
+# content-sha256: efa7b63b56fb845e9ff39ac9b5dc32bd9a9ad334ccc99aae9250bf42c84ff00d
 # rendered for: float64 (plain Python / Numba nopython)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -86,11 +86,11 @@ def reduced_viscosity(alpha, phi, chi, kappa, c):
     x31 = alpha * x0
     x32 = x0 * x4
     t0 = -alpha * x11 + alpha * x7 + 32.0 * c * x15 + 640.0 * x1 + x11 * x16 + x11 * x4 - x11 - 1760.0 * x12 * x3 + x14 * x15 + x14 * x17 - x14 * x3 - x14 * x8 + 2560.0 * pi * x15 + 11264.0 * x15
-    t1 = t0 + x17 * x20 - x17 * x22 - x17 * x24 - 1024.0 * x17 + 1536.0 * pi * x17 + 30.0 * x18 * x8 + x19 * x3 + 2560.0 * x2 - x21 * x23 + x22 * x3 + x22 * x8 - 12.0 * x23 - x3 * x9
-    eta = x28 * x29 * (t1 + 13312.0 * x3 + 1920.0 * x5 - x7 + 25600.0 * x8 + 1600.0 * pi)
+    t0 = t0 + x17 * x20 - x17 * x22 - x17 * x24 - 1024.0 * x17 + 1536.0 * pi * x17 + 30.0 * x18 * x8 + x19 * x3 + 2560.0 * x2 - x21 * x23 + x22 * x3 + x22 * x8 - 12.0 * x23 - x3 * x9
+    eta = x28 * x29 * (t0 + 13312.0 * x3 + 1920.0 * x5 - x7 + 25600.0 * x8 + 1600.0 * pi)
     eta_kinetic = 96.0 * x28 * (-x30 + 4.0 * x31 + 6.0 * x32 + 5.0)
-    t2 = -x0 * x10 - 576.0 * x0 * x12 - x0 * x14 + x0 * x19 + x0 * x22 - x0 * x6 - x0 * x9 + 13312.0 * x0 + x10 * x32 + x14 * x32 + 6.0 * x18 * x31 + 1024.0 * x2 + x20 * x32 - x22 * x32
-    eta_collisional = phi * x27 * x29 * (t2 - x24 * x32 + 12288.0 * x31 - 1024.0 * x32 + 1536.0 * x5 + 1280.0 * pi)
+    t0 = -x0 * x10 - 576.0 * x0 * x12 - x0 * x14 + x0 * x19 + x0 * x22 - x0 * x6 - x0 * x9 + 13312.0 * x0 + x10 * x32 + x14 * x32 + 6.0 * x18 * x31 + 1024.0 * x2 + x20 * x32 - x22 * x32
+    eta_collisional = phi * x27 * x29 * (t0 - x24 * x32 + 12288.0 * x31 - 1024.0 * x32 + 1536.0 * x5 + 1280.0 * pi)
     pressure = alpha * x30 + x30 + 1.0
     return (
         eta, eta_kinetic, eta_collisional, pressure,

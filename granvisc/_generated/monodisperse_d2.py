@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: b5f2d797ce7de9ce920cca73376153cdd448fb2913020a8d0785469f2ff42212
-# content-sha256: d0bf6097cbdbeb51ed3030ae5bd618cd138e59324c71e6e065f11954633afa08
+# inputs-sha256: 9985115fa8e4a563549abe166b3b471d08f8ddfe1377bfa00827b5baf6d9bd41
+# content-sha256: 249d94208bcc5902b2a7a7317f22e79404f7703347a3b0a3c4d952d800cf1840
 # rendered for: float64 (plain Python / Numba nopython)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -97,11 +97,11 @@ def reduced_viscosity(alpha, phi, chi, kappa, c):
     x30 = 1.0 / 8.0 / pi
     x31 = x1 * x5
     t0 = -alpha * x12 + alpha * x8 + 160.0 * c * x16 + x0 * x3 + x0 - x10 * x4 + x12 * x17 + x12 * x5 - x12 - 1312.0 * x13 * x4 + x15 * x16 + x15 * x18 - x15 * x4 - x15 * x9 + 6144.0 * x16
-    t1 = t0 + 2560.0 * pi * x16 + x18 * x21 - x18 * x23 - x18 * x25 - 2048.0 * x18 + 1536.0 * pi * x18 + 23.0 * x19 * x9 + 1024.0 * x2 + x20 * x4 - x22 * x24 + x23 * x4 + x23 * x9 - 11.0 * x24
-    eta = x29 * x30 * (t1 + 10240.0 * x4 + 3072.0 * x6 - x8 + 18432.0 * x9)
+    t0 = t0 + 2560.0 * pi * x16 + x18 * x21 - x18 * x23 - x18 * x25 - 2048.0 * x18 + 1536.0 * pi * x18 + 23.0 * x19 * x9 + 1024.0 * x2 + x20 * x4 - x22 * x24 + x23 * x4 + x23 * x9 - 11.0 * x24
+    eta = x29 * x30 * (t0 + 10240.0 * x4 + 3072.0 * x6 - x8 + 18432.0 * x9)
     eta_kinetic = 128.0 * x29 * (-x1 + 2.0 * x3 + 3.0 * x31 + 4.0)
-    t2 = -x1 * x10 - x1 * x11 - 384.0 * x1 * x13 - x1 * x15 + x1 * x20 + x1 * x23 - x1 * x7 + 10240.0 * x1 + x11 * x31 + x15 * x31 + 4.0 * x19 * x3 + x21 * x31 - x23 * x31 - x25 * x31
-    eta_collisional = phi * x28 * x30 * (t2 + 1024.0 * pi * x3 + 8192.0 * x3 - 2048.0 * x31 + 1536.0 * x6 + 2048.0 * pi)
+    t0 = -x1 * x10 - x1 * x11 - 384.0 * x1 * x13 - x1 * x15 + x1 * x20 + x1 * x23 - x1 * x7 + 10240.0 * x1 + x11 * x31 + x15 * x31 + 4.0 * x19 * x3 + x21 * x31 - x23 * x31 - x25 * x31
+    eta_collisional = phi * x28 * x30 * (t0 + 1024.0 * pi * x3 + 8192.0 * x3 - 2048.0 * x31 + 1536.0 * x6 + 2048.0 * pi)
     pressure = x1 + x3 + 1.0
     return (
         eta, eta_kinetic, eta_collisional, pressure,

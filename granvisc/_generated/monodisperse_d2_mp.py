@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: b5f2d797ce7de9ce920cca73376153cdd448fb2913020a8d0785469f2ff42212
-# content-sha256: fb574dbb2b44b76e1b6ea205747fa0e850e763a7d51a7c7c00968eb0a7f99494
+# inputs-sha256: 9985115fa8e4a563549abe166b3b471d08f8ddfe1377bfa00827b5baf6d9bd41
+# content-sha256: 9a41cd42301668048f93a51237ffd317ef632a3b6f0fc84ccebff2ff1d8739ba
 # rendered for: mpmath (exact rational constants)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -97,11 +97,11 @@ def reduced_viscosity(alpha, phi, chi, kappa, c):
     x30 = mpf(1) / mpf(8) / pi
     x31 = x1 * x5
     t0 = -alpha * x12 + alpha * x8 + mpf(160) * c * x16 + x0 * x3 + x0 - x10 * x4 + x12 * x17 + x12 * x5 - x12 - mpf(1312) * x13 * x4 + x15 * x16 + x15 * x18 - x15 * x4 - x15 * x9
-    t1 = t0 + mpf(6144) * x16 + mpf(2560) * pi * x16 + x18 * x21 - x18 * x23 - x18 * x25 - mpf(2048) * x18 + mpf(1536) * pi * x18 + mpf(23) * x19 * x9 + mpf(1024) * x2 + x20 * x4 - x22 * x24
-    eta = x29 * x30 * (t1 + x23 * x4 + x23 * x9 - mpf(11) * x24 + mpf(10240) * x4 + mpf(3072) * x6 - x8 + mpf(18432) * x9)
+    t0 = t0 + mpf(6144) * x16 + mpf(2560) * pi * x16 + x18 * x21 - x18 * x23 - x18 * x25 - mpf(2048) * x18 + mpf(1536) * pi * x18 + mpf(23) * x19 * x9 + mpf(1024) * x2 + x20 * x4 - x22 * x24
+    eta = x29 * x30 * (t0 + x23 * x4 + x23 * x9 - mpf(11) * x24 + mpf(10240) * x4 + mpf(3072) * x6 - x8 + mpf(18432) * x9)
     eta_kinetic = mpf(128) * x29 * (-x1 + mpf(2) * x3 + mpf(3) * x31 + mpf(4))
-    t2 = -x1 * x10 - x1 * x11 - mpf(384) * x1 * x13 - x1 * x15 + x1 * x20 + x1 * x23 - x1 * x7 + mpf(10240) * x1 + x11 * x31 + x15 * x31 + mpf(4) * x19 * x3 + x21 * x31 - x23 * x31
-    eta_collisional = phi * x28 * x30 * (t2 - x25 * x31 + mpf(1024) * pi * x3 + mpf(8192) * x3 - mpf(2048) * x31 + mpf(1536) * x6 + mpf(2048) * pi)
+    t0 = -x1 * x10 - x1 * x11 - mpf(384) * x1 * x13 - x1 * x15 + x1 * x20 + x1 * x23 - x1 * x7 + mpf(10240) * x1 + x11 * x31 + x15 * x31 + mpf(4) * x19 * x3 + x21 * x31 - x23 * x31
+    eta_collisional = phi * x28 * x30 * (t0 - x25 * x31 + mpf(1024) * pi * x3 + mpf(8192) * x3 - mpf(2048) * x31 + mpf(1536) * x6 + mpf(2048) * pi)
     pressure = x1 + x3 + mpf(1)
     return (
         eta, eta_kinetic, eta_collisional, pressure,

@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: 2784070b4e6759ff4424527ce942ad7222fd917e309274d504e62440d7e62717
-# content-sha256: 460462d4d62a970f4127e2664300a0d64fc517893b9a8076d31e0e8a5ff88933
+# inputs-sha256: ded8e747c2e65eb8ef23e2bf7bf5e3dd70ed827e84416e34b1f0dfa7c7220709
+# content-sha256: 693181a76cf3aaf91b6c5a1c051e70229162401d3907a37006fdb17f317dc35d
 # rendered for: mpmath (exact rational constants)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -86,11 +86,11 @@ def reduced_viscosity(alpha, phi, chi, kappa, c):
     x31 = alpha * x0
     x32 = x0 * x4
     t0 = -alpha * x11 + alpha * x7 + mpf(32) * c * x15 + mpf(640) * x1 + x11 * x16 + x11 * x4 - x11 - mpf(1760) * x12 * x3 + x14 * x15 + x14 * x17 - x14 * x3 - x14 * x8 + mpf(2560) * pi * x15
-    t1 = t0 + mpf(11264) * x15 + x17 * x20 - x17 * x22 - x17 * x24 - mpf(1024) * x17 + mpf(1536) * pi * x17 + mpf(30) * x18 * x8 + x19 * x3 + mpf(2560) * x2 - x21 * x23 + x22 * x3 + x22 * x8
-    eta = x28 * x29 * (t1 - mpf(12) * x23 - x3 * x9 + mpf(13312) * x3 + mpf(1920) * x5 - x7 + mpf(25600) * x8 + mpf(1600) * pi)
+    t0 = t0 + mpf(11264) * x15 + x17 * x20 - x17 * x22 - x17 * x24 - mpf(1024) * x17 + mpf(1536) * pi * x17 + mpf(30) * x18 * x8 + x19 * x3 + mpf(2560) * x2 - x21 * x23 + x22 * x3 + x22 * x8
+    eta = x28 * x29 * (t0 - mpf(12) * x23 - x3 * x9 + mpf(13312) * x3 + mpf(1920) * x5 - x7 + mpf(25600) * x8 + mpf(1600) * pi)
     eta_kinetic = mpf(96) * x28 * (-x30 + mpf(4) * x31 + mpf(6) * x32 + mpf(5))
-    t2 = -x0 * x10 - mpf(576) * x0 * x12 - x0 * x14 + x0 * x19 + x0 * x22 - x0 * x6 - x0 * x9 + mpf(13312) * x0 + x10 * x32 + x14 * x32 + mpf(6) * x18 * x31 + mpf(1024) * x2 + x20 * x32
-    eta_collisional = phi * x27 * x29 * (t2 - x22 * x32 - x24 * x32 + mpf(12288) * x31 - mpf(1024) * x32 + mpf(1536) * x5 + mpf(1280) * pi)
+    t0 = -x0 * x10 - mpf(576) * x0 * x12 - x0 * x14 + x0 * x19 + x0 * x22 - x0 * x6 - x0 * x9 + mpf(13312) * x0 + x10 * x32 + x14 * x32 + mpf(6) * x18 * x31 + mpf(1024) * x2 + x20 * x32
+    eta_collisional = phi * x27 * x29 * (t0 - x22 * x32 - x24 * x32 + mpf(12288) * x31 - mpf(1024) * x32 + mpf(1536) * x5 + mpf(1280) * pi)
     pressure = alpha * x30 + x30 + mpf(1)
     return (
         eta, eta_kinetic, eta_collisional, pressure,

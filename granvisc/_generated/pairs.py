@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: c0dec64ea64578b2841d6ed57423f6e59687fc685bf6705bf6c50ae748181abd
-# content-sha256: 67f88f780836ab26e408fed01b232160eb11b6bacdc6c571d7b5471e233c1f49
+# inputs-sha256: cc6650b721909baaaebd47efae2c8dd1f3521fba2aa83d61b21a77c832d3448e
+# content-sha256: 096cd6315f015ee7874df03bcc41bdd1322583fdc3aa662f85cd2a737c21799d
 # rendered for: float64 (plain Python / Numba nopython)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -180,12 +180,12 @@ def cumulant_equation_pair(b_i, b_j, mu_ji, alpha):
     x67 = x20 * x35
     t0 = -alpha * x10 + 8.0 * b_i * b_j * x18 - x10 + x13 * x20 + x13 + x16 * x20 + x16 + x17 * x20 + x17 + x18 * x9 + 4.0 * x19 - x3 * x8 - x5 * x8 + x7
     e0 = 4.0 / 15.0 * mu_ji * sq0 * x0 * x1 * x2 * (-2.0 * b_j + x3 + x4 + x5 + x6) * t0 / sq3
-    t1 = -alpha * x24 + alpha * x25 - 240.0 * alpha * x30 + alpha * x36 + alpha * x39 + alpha * x45 - 672.0 * x18 * x23 - 624.0 * x18 * x29 - 192.0 * x18 * x40 - x20 * x31 + x20 * x36 - x20 * x37
-    t2 = t1 - x20 * x41 + x20 * x45 - x20 * x47 - 70.0 * x21 + x23 * x44 + x23 * x49 - 152.0 * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x44 + x29 * x49 - 88.0 * x29
-    e_i = 1.0 / 60.0 * x0 * x50 * (t2 - x31 + x34 * x46 + x34 - x37 + x38 * x46 + x38 + x39 - x41 + x42 * x46 + x42 + x46 * x48 - x47 + x48) / (sq2 * sq2 * sq2)
-    t3 = -alpha * x51 - 16.0 * alpha * x55 - 16.0 * b_j * x19 - 32.0 * x18 * x60 - x20 * x56 - x20 * x59 - x20 * x63 + x22 * x58 + x22 * x66 - 2.0 * x22 + x27 * x58 + x27 * x66 - x3 * x52
-    t4 = t3 + x46 * x54 + x46 * x57 + x46 * x61 + x46 * x64 - x5 * x52 - x51 + x54 - x56 + x57 - x59 + x60 * x65 + x60 * x67 + x61 + x62 * x65 + x62 * x67 - x63 + x64
-    e_j = 1.0 / 20.0 * (sq1 * sq1 * sq1) * x1 * x50 * t4
+    t0 = -alpha * x24 + alpha * x25 - 240.0 * alpha * x30 + alpha * x36 + alpha * x39 + alpha * x45 - 672.0 * x18 * x23 - 624.0 * x18 * x29 - 192.0 * x18 * x40 - x20 * x31 + x20 * x36 - x20 * x37
+    t0 = t0 - x20 * x41 + x20 * x45 - x20 * x47 - 70.0 * x21 + x23 * x44 + x23 * x49 - 152.0 * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x44 + x29 * x49 - 88.0 * x29
+    e_i = 1.0 / 60.0 * x0 * x50 * (t0 - x31 + x34 * x46 + x34 - x37 + x38 * x46 + x38 + x39 - x41 + x42 * x46 + x42 + x46 * x48 - x47 + x48) / (sq2 * sq2 * sq2)
+    t0 = -alpha * x51 - 16.0 * alpha * x55 - 16.0 * b_j * x19 - 32.0 * x18 * x60 - x20 * x56 - x20 * x59 - x20 * x63 + x22 * x58 + x22 * x66 - 2.0 * x22 + x27 * x58 + x27 * x66 - x3 * x52
+    t0 = t0 + x46 * x54 + x46 * x57 + x46 * x61 + x46 * x64 - x5 * x52 - x51 + x54 - x56 + x57 - x59 + x60 * x65 + x60 * x67 + x61 + x62 * x65 + x62 * x67 - x63 + x64
+    e_j = 1.0 / 20.0 * (sq1 * sq1 * sq1) * x1 * x50 * t0
     return (
         e0, e_i, e_j,
     )

@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: 2335265f5351a7ec9657d3a32b7758c06e965acb448e41579ecd606eeeebeb86
-# content-sha256: 64966277a1715aa5e582dc3f9ece70f92293bf7f93cf83cca201cc757a65d911
+# inputs-sha256: babf5306e92659c6a1a0af4912a2be1225f9fa105b238467f048cee85245aeeb
+# content-sha256: 654fd764907f6dc2e375c4f81ee54e1941c76cac69146869d66f4f6affe83618
 # rendered for: float64 (plain Python / Numba nopython)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -189,12 +189,12 @@ def cumulant_equation_pair(b_i, b_j, mu_ji, alpha):
     x68 = x20 * x36
     t0 = -alpha * x10 + 8.0 * b_i * b_j * x18 - x10 + x13 * x20 + x13 + x16 * x20 + x16 + x17 * x20 + x17 + x18 * x9 + 4.0 * x19 - x3 * x8 - x5 * x8 + x7
     e0 = 1.0 / 4.0 * mu_ji * sq0 * x0 * x1 * x2 * (-2.0 * b_j + x3 + x4 + x5 + x6) * t0 / sq3
-    t1 = -alpha * x24 + alpha * x25 + alpha * x37 + alpha * x46 - 672.0 * x18 * x23 - 624.0 * x18 * x29 - 192.0 * x18 * x41 - x20 * x31 + x20 * x37 - x20 * x38 - x20 * x42 + x20 * x46 - x20 * x48
-    t2 = t1 - 62.0 * x21 + x23 * x45 + x23 * x50 - 136.0 * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x45 + x29 * x50 - 80.0 * x29 - x30 * x35 - x31 + x34 * x47 + x34
-    e_i = 1.0 / 64.0 * x0 * x51 * (t2 + x35 * x40 - x38 + x39 * x47 + x39 + 240.0 * x40 - x42 + x43 * x47 + x43 + x47 * x49 - x48 + x49) / (sq2 * sq2 * sq2)
-    t3 = -alpha * x52 - 16.0 * alpha * x56 - 16.0 * b_j * x19 - 32.0 * x18 * x61 - x20 * x57 - x20 * x60 - x20 * x64 + x22 * x59 + x22 * x67 - 2.0 * x22 + x27 * x59 + x27 * x67 - x3 * x53
-    t4 = t3 + x47 * x55 + x47 * x58 + x47 * x62 + x47 * x65 - x5 * x53 - x52 + x55 - x57 + x58 - x60 + x61 * x66 + x61 * x68 + x62 + x63 * x66 + x63 * x68 - x64 + x65
-    e_j = 3.0 / 64.0 * (sq1 * sq1 * sq1) * x1 * x51 * t4
+    t0 = -alpha * x24 + alpha * x25 + alpha * x37 + alpha * x46 - 672.0 * x18 * x23 - 624.0 * x18 * x29 - 192.0 * x18 * x41 - x20 * x31 + x20 * x37 - x20 * x38 - x20 * x42 + x20 * x46 - x20 * x48
+    t0 = t0 - 62.0 * x21 + x23 * x45 + x23 * x50 - 136.0 * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x45 + x29 * x50 - 80.0 * x29 - x30 * x35 - x31 + x34 * x47 + x34
+    e_i = 1.0 / 64.0 * x0 * x51 * (t0 + x35 * x40 - x38 + x39 * x47 + x39 + 240.0 * x40 - x42 + x43 * x47 + x43 + x47 * x49 - x48 + x49) / (sq2 * sq2 * sq2)
+    t0 = -alpha * x52 - 16.0 * alpha * x56 - 16.0 * b_j * x19 - 32.0 * x18 * x61 - x20 * x57 - x20 * x60 - x20 * x64 + x22 * x59 + x22 * x67 - 2.0 * x22 + x27 * x59 + x27 * x67 - x3 * x53
+    t0 = t0 + x47 * x55 + x47 * x58 + x47 * x62 + x47 * x65 - x5 * x53 - x52 + x55 - x57 + x58 - x60 + x61 * x66 + x61 * x68 + x62 + x63 * x66 + x63 * x68 - x64 + x65
+    e_j = 3.0 / 64.0 * (sq1 * sq1 * sq1) * x1 * x51 * t0
     return (
         e0, e_i, e_j,
     )

@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: 2335265f5351a7ec9657d3a32b7758c06e965acb448e41579ecd606eeeebeb86
-# content-sha256: 7fb9f5190c6f492691c63e6f999c12cd6e4e989d0e638b82f64323fa34287ec1
+# inputs-sha256: babf5306e92659c6a1a0af4912a2be1225f9fa105b238467f048cee85245aeeb
+# content-sha256: f6ce422f8140f4352b3db71507335974fd39dfce7b1310fa4f58eefcca58ce1f
 # rendered for: mpmath (exact rational constants)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -189,12 +189,12 @@ def cumulant_equation_pair(b_i, b_j, mu_ji, alpha):
     x68 = x20 * x36
     t0 = -alpha * x10 + mpf(8) * b_i * b_j * x18 - x10 + x13 * x20 + x13 + x16 * x20 + x16 + x17 * x20 + x17 + x18 * x9 + mpf(4) * x19 - x3 * x8 - x5 * x8 + x7
     e0 = mpf(1) / mpf(4) * mu_ji * sq0 * x0 * x1 * x2 * (-mpf(2) * b_j + x3 + x4 + x5 + x6) * t0 / sq3
-    t1 = -alpha * x24 + alpha * x25 + alpha * x37 + alpha * x46 - mpf(672) * x18 * x23 - mpf(624) * x18 * x29 - mpf(192) * x18 * x41 - x20 * x31 + x20 * x37 - x20 * x38 - x20 * x42 + x20 * x46
-    t2 = t1 - x20 * x48 - mpf(62) * x21 + x23 * x45 + x23 * x50 - mpf(136) * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x45 + x29 * x50 - mpf(80) * x29 - x30 * x35 - x31
-    e_i = mpf(1) / mpf(64) * x0 * x51 * (t2 + x34 * x47 + x34 + x35 * x40 - x38 + x39 * x47 + x39 + mpf(240) * x40 - x42 + x43 * x47 + x43 + x47 * x49 - x48 + x49) / sq2 ** mpf(3)
-    t3 = -alpha * x52 - mpf(16) * alpha * x56 - mpf(16) * b_j * x19 - mpf(32) * x18 * x61 - x20 * x57 - x20 * x60 - x20 * x64 + x22 * x59 + x22 * x67 - mpf(2) * x22 + x27 * x59 + x27 * x67
-    t4 = t3 - x3 * x53 + x47 * x55 + x47 * x58 + x47 * x62 + x47 * x65 - x5 * x53 - x52 + x55 - x57 + x58 - x60 + x61 * x66 + x61 * x68 + x62 + x63 * x66 + x63 * x68 - x64 + x65
-    e_j = mpf(3) / mpf(64) * sq1 ** mpf(3) * x1 * x51 * t4
+    t0 = -alpha * x24 + alpha * x25 + alpha * x37 + alpha * x46 - mpf(672) * x18 * x23 - mpf(624) * x18 * x29 - mpf(192) * x18 * x41 - x20 * x31 + x20 * x37 - x20 * x38 - x20 * x42 + x20 * x46
+    t0 = t0 - x20 * x48 - mpf(62) * x21 + x23 * x45 + x23 * x50 - mpf(136) * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x45 + x29 * x50 - mpf(80) * x29 - x30 * x35 - x31
+    e_i = mpf(1) / mpf(64) * x0 * x51 * (t0 + x34 * x47 + x34 + x35 * x40 - x38 + x39 * x47 + x39 + mpf(240) * x40 - x42 + x43 * x47 + x43 + x47 * x49 - x48 + x49) / sq2 ** mpf(3)
+    t0 = -alpha * x52 - mpf(16) * alpha * x56 - mpf(16) * b_j * x19 - mpf(32) * x18 * x61 - x20 * x57 - x20 * x60 - x20 * x64 + x22 * x59 + x22 * x67 - mpf(2) * x22 + x27 * x59 + x27 * x67
+    t0 = t0 - x3 * x53 + x47 * x55 + x47 * x58 + x47 * x62 + x47 * x65 - x5 * x53 - x52 + x55 - x57 + x58 - x60 + x61 * x66 + x61 * x68 + x62 + x63 * x66 + x63 * x68 - x64 + x65
+    e_j = mpf(3) / mpf(64) * sq1 ** mpf(3) * x1 * x51 * t0
     return (
         e0, e_i, e_j,
     )

@@ -6,8 +6,8 @@
 #   derivations/dimension.py, derivations/emit_kernel.py, derivations/gaussian.py,
 #   derivations/homogeneous.py, derivations/monodisperse.py, derivations/symbols.py,
 #   derivations/viscosity.py
-# inputs-sha256: c0dec64ea64578b2841d6ed57423f6e59687fc685bf6705bf6c50ae748181abd
-# content-sha256: 35f180b6d9317c07e89787b8ca3ddebdc27c3e4d8cf769dc62773ee742c7da56
+# inputs-sha256: cc6650b721909baaaebd47efae2c8dd1f3521fba2aa83d61b21a77c832d3448e
+# content-sha256: 0f835bec738bff5d0997cab0fcc97aa5a167707635593aa4788537c498340aad
 # rendered for: mpmath (exact rational constants)
 # ----------------------------------------------------------------------------
 # ---- end of header ----
@@ -180,12 +180,12 @@ def cumulant_equation_pair(b_i, b_j, mu_ji, alpha):
     x67 = x20 * x35
     t0 = -alpha * x10 + mpf(8) * b_i * b_j * x18 - x10 + x13 * x20 + x13 + x16 * x20 + x16 + x17 * x20 + x17 + x18 * x9 + mpf(4) * x19 - x3 * x8 - x5 * x8 + x7
     e0 = mpf(4) / mpf(15) * mu_ji * sq0 * x0 * x1 * x2 * (-mpf(2) * b_j + x3 + x4 + x5 + x6) * t0 / sq3
-    t1 = -alpha * x24 + alpha * x25 - mpf(240) * alpha * x30 + alpha * x36 + alpha * x39 + alpha * x45 - mpf(672) * x18 * x23 - mpf(624) * x18 * x29 - mpf(192) * x18 * x40 - x20 * x31 + x20 * x36
-    t2 = t1 - x20 * x37 - x20 * x41 + x20 * x45 - x20 * x47 - mpf(70) * x21 + x23 * x44 + x23 * x49 - mpf(152) * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x44 + x29 * x49
-    e_i = mpf(1) / mpf(60) * x0 * x50 * (t2 - mpf(88) * x29 - x31 + x34 * x46 + x34 - x37 + x38 * x46 + x38 + x39 - x41 + x42 * x46 + x42 + x46 * x48 - x47 + x48) / sq2 ** mpf(3)
-    t3 = -alpha * x51 - mpf(16) * alpha * x55 - mpf(16) * b_j * x19 - mpf(32) * x18 * x60 - x20 * x56 - x20 * x59 - x20 * x63 + x22 * x58 + x22 * x66 - mpf(2) * x22 + x27 * x58 + x27 * x66
-    t4 = t3 - x3 * x52 + x46 * x54 + x46 * x57 + x46 * x61 + x46 * x64 - x5 * x52 - x51 + x54 - x56 + x57 - x59 + x60 * x65 + x60 * x67 + x61 + x62 * x65 + x62 * x67 - x63 + x64
-    e_j = mpf(1) / mpf(20) * sq1 ** mpf(3) * x1 * x50 * t4
+    t0 = -alpha * x24 + alpha * x25 - mpf(240) * alpha * x30 + alpha * x36 + alpha * x39 + alpha * x45 - mpf(672) * x18 * x23 - mpf(624) * x18 * x29 - mpf(192) * x18 * x40 - x20 * x31 + x20 * x36
+    t0 = t0 - x20 * x37 - x20 * x41 + x20 * x45 - x20 * x47 - mpf(70) * x21 + x23 * x44 + x23 * x49 - mpf(152) * x23 - x24 + x25 + x26 * x3 + x26 * x5 - x28 * x4 - x28 * x6 + x29 * x44 + x29 * x49
+    e_i = mpf(1) / mpf(60) * x0 * x50 * (t0 - mpf(88) * x29 - x31 + x34 * x46 + x34 - x37 + x38 * x46 + x38 + x39 - x41 + x42 * x46 + x42 + x46 * x48 - x47 + x48) / sq2 ** mpf(3)
+    t0 = -alpha * x51 - mpf(16) * alpha * x55 - mpf(16) * b_j * x19 - mpf(32) * x18 * x60 - x20 * x56 - x20 * x59 - x20 * x63 + x22 * x58 + x22 * x66 - mpf(2) * x22 + x27 * x58 + x27 * x66
+    t0 = t0 - x3 * x52 + x46 * x54 + x46 * x57 + x46 * x61 + x46 * x64 - x5 * x52 - x51 + x54 - x56 + x57 - x59 + x60 * x65 + x60 * x67 + x61 + x62 * x65 + x62 * x67 - x63 + x64
+    e_j = mpf(1) / mpf(20) * sq1 ** mpf(3) * x1 * x50 * t0
     return (
         e0, e_i, e_j,
     )
