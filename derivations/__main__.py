@@ -1,8 +1,8 @@
 """``python -m derivations``: regenerate the stale modules of granvisc/_generated; ``--check``: fail if any is stale.
 
-Each generated module has its own inputs hash (its derivation sources, the generator
-version and its parameters; ``derivations/_manifest.py``), so only the modules whose
-derivations changed are re-derived.  ``--check`` uses the standard library only (hashes
+Each generated module has its own inputs hash (the code of its derivation sources, comments
+and docstrings left out, the generator version and its parameters; ``derivations/_manifest.py``),
+so only the modules whose derivations changed are re-derived.  ``--check`` uses the standard library only (hashes
 in the file headers); ``--verify`` re-runs every derivation in memory and compares the
 text (needs SymPy; slow); ``--all`` regenerates every module.
 """

@@ -8,7 +8,8 @@ One inputs hash per generated module (:func:`inputs_hash`): the SHA-256 of the
 generator version (:data:`GENERATOR_VERSION`), the module's :class:`Target` (its
 emitter, kind and dimension) and the names and contents of the derivation sources
 it is built from (:func:`sources`: its emitter and every module of ``derivations/``
-that the emitter imports, directly or not, found by parsing the imports).  A change
+that the emitter imports, directly or not, found by parsing the imports), without
+their comments and docstrings (:func:`code_of`: a reworded comment re-derives nothing).  A change
 to :mod:`derivations.sonine` makes the Sonine-order modules stale and leaves the
 first-Sonine kernel's modules current; ``python -m derivations`` regenerates only
 the stale ones.
@@ -18,7 +19,9 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import io
 import re
+import tokenize
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -116,14 +119,45 @@ def sources(target: Target, here: Path | None = None) -> tuple:
     return tuple(sorted(f"{m}.py" for m in seen))
 
 
+@lru_cache(maxsize=None)
+def code_of(text: str) -> str:
+    """The Python source ``text`` without its comments, docstrings and blank lines: what the hash covers.
+
+    The generated text comes from code and string constants, never from a comment or a
+    docstring (the generated docstrings are ``Function.doc`` strings), so editing one of those
+    leaves every module current.  Comments are found by :mod:`tokenize`, docstrings (the first
+    string statement of the module, a class or a function, on lines of their own) by
+    :mod:`ast`; a source that does not parse is hashed as it is.
+    """
+    try:
+        tree = ast.parse(text)
+        comments = [t.start for t in tokenize.generate_tokens(io.StringIO(text).readline) if t.type == tokenize.COMMENT]
+    except (SyntaxError, tokenize.TokenError):
+        return text
+    lines = text.splitlines()
+    for row, col in comments:
+        lines[row - 1] = lines[row - 1][:col]
+    drop = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+                rows = range(first.lineno, first.end_lineno + 1)
+                # only a docstring alone on its lines (else keep them: hashing more is safe)
+                if (not lines[rows[0] - 1][:first.col_offset].strip() and len(lines[rows[-1] - 1].encode()) == first.end_col_offset):
+                    drop.update(rows)
+    return "\n".join(line.rstrip() for k, line in enumerate(lines, 1) if k not in drop and line.strip()) + "\n"
+
+
 def inputs_hash(target: Target) -> str:
-    """SHA-256 over the generator version, ``target`` and the names and contents of its :func:`sources`."""
+    """SHA-256 over the generator version, ``target`` and the names and code (:func:`code_of`) of its
+    :func:`sources`."""
     h = hashlib.sha256()
     h.update(f"{target.about()}\0".encode())
     for name in sources(target):
         h.update(name.encode())
         h.update(b"\0")
-        h.update((HERE / name).read_bytes())
+        h.update(code_of((HERE / name).read_text()).encode())
         h.update(b"\0")
     return h.hexdigest()
 

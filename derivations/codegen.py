@@ -284,7 +284,7 @@ def _header(inputs, body, rendered_for, about="", sources=()):
     if about:
         rows.append(f"module: {about}")
     if sources:
-        rows.append("derivation sources (with the module line and the generator version, the inputs hash):")
+        rows.append("derivation sources (their code, comments and docstrings left out, and the module line: the inputs hash):")
         rows += textwrap.wrap(", ".join(f"derivations/{s}" for s in sources), 96, initial_indent="  ",
                               subsequent_indent="  ", break_on_hyphens=False)
     rows += [f"inputs-sha256: {inputs}", f"content-sha256: {M.content_hash(body)}", f"rendered for: {rendered_for}"]

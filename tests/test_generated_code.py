@@ -1,6 +1,7 @@
 """The generated modules are current (one inputs hash per module), untouched, short-lined, and exactly what
 the derivations produce (the full re-derivation is in the slow tier)."""
 
+import ast
 import shutil
 import subprocess
 import sys
@@ -75,7 +76,27 @@ def tree_copy(tmp_path, monkeypatch):
 
 
 def _touch(path):
-    path.write_text(path.read_text() + "\n# touched\n")
+    """A change of code (a new module constant): what makes the modules built from ``path`` stale."""
+    path.write_text(path.read_text() + "\n_TOUCHED = 1\n")
+
+
+def test_comments_and_docstrings_are_not_inputs(tree_copy):
+    """Rewording a comment or a docstring of a derivation re-derives nothing; a changed string constant does.
+
+    (The generated text is made from code and string constants: the generated docstrings are
+    Function.doc strings, not the derivations' own docstrings.)
+    """
+    src, _ = tree_copy
+    path = src / "sonine.py"
+    text = path.read_text()
+    doc = ast.get_docstring(ast.parse(text), clean=False)
+    edited = text.replace(doc, doc + " Reworded.", 1).replace("import dimension as D\n", "import dimension as D  # why\n", 1)
+    path.write_text(edited + "\n\n# the end\n")
+    assert path.read_text() != text
+    assert _manifest.code_of(path.read_text()) == _manifest.code_of(text)
+    assert _manifest.check() == []
+    path.write_text(text.replace("from . import dimension as D", "from . import dimension as D\n_NOTE = 'x  # y'", 1))
+    assert set(_manifest.stale()) == set(SONINE)
 
 
 def test_a_changed_derivation_makes_only_its_modules_stale(tree_copy):
