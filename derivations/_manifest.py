@@ -131,7 +131,8 @@ def code_of(text: str) -> str:
     """
     try:
         tree = ast.parse(text)
-        comments = [t.start for t in tokenize.generate_tokens(io.StringIO(text).readline) if t.type == tokenize.COMMENT]
+        tokens = tokenize.generate_tokens(io.StringIO(text).readline)
+        comments = [t.start for t in tokens if t.type == tokenize.COMMENT]
     except (SyntaxError, tokenize.TokenError):
         return text
     lines = text.splitlines()
@@ -144,7 +145,9 @@ def code_of(text: str) -> str:
             if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
                 rows = range(first.lineno, first.end_lineno + 1)
                 # only a docstring alone on its lines (else keep them: hashing more is safe)
-                if (not lines[rows[0] - 1][:first.col_offset].strip() and len(lines[rows[-1] - 1].encode()) == first.end_col_offset):
+                alone = (not lines[rows[0] - 1][:first.col_offset].strip()
+                         and len(lines[rows[-1] - 1].rstrip().encode()) == first.end_col_offset)
+                if alone:
                     drop.update(rows)
     return "\n".join(line.rstrip() for k, line in enumerate(lines, 1) if k not in drop and line.strip()) + "\n"
 
