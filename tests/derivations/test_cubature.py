@@ -49,7 +49,7 @@ def test_radial_rule_integrates_its_moments():
 
 def test_cubature_orders_agree():
     """The error estimate from two orders: the solver's, the default and a higher order give the same
-    integrals to rounding (< 1e-13 of each integral's scale) at every point; a rule one order too low
+    integrals to rounding (< 2e-13 of each integral's scale) at every point; a rule one order too low
     in y, |g| or u does not (so the check can see a truncation error)."""
     worst = 0.0
     for pt in POINTS[:3]:
@@ -61,7 +61,10 @@ def test_cubature_orders_agree():
             for a in (lo, mid):
                 d = np.max(np.abs(a[key] - hi[key])) / scale
                 worst = max(worst, d)
-                assert d < 1e-13, (pt, key, d)
+                # rounding of sums over 5e4-4e5 nodes, whose order depends on OpenBLAS's kernel: tau2 at POINTS[2]
+                # differs by 1.09e-13 with OPENBLAS_CORETYPE=Haswell (as set on some of these machines) and by
+                # < 1e-13 with the kernel OpenBLAS picks itself; a truncation error is > 1e-3 (below)
+                assert d < 2e-13, (pt, key, d)
         for too_low in ((3, 5, 5, 6), (4, 4, 5, 6)):
             t = C.raw_moments(*pt, orders=too_low)
             assert max(np.max(np.abs(t[k] - hi[k])) / np.max(np.abs(hi[k])) for k in hi) > 1e-3, too_low
