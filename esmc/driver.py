@@ -287,7 +287,7 @@ def simulate(
     ----------
     mixture : granvisc.Mixture
         One parameter point (``mixture.size == 1``); its :math:`\\chi_{ij}` are used.  Its
-        ``dimension`` (3 if it has none) is that of the simulation: 2 runs hard disks in the
+        ``dimension`` is that of the simulation: 2 runs hard disks in the
         plane (:mod:`esmc.state`).
     particles : int
         Particles per replica :math:`N = \\sum_i N_i`, split as :math:`N_i\\approx x_iN`;

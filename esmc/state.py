@@ -11,8 +11,7 @@ is the initial :math:`1/\\nu` and the shear rate equals the initial :math:`a^*`.
 reported number is reduced ((60)-(64): :math:`\\eta^* = \\nu\\eta/nT`, :math:`P^* = P/nT`,
 :math:`a^*=a/\\nu`, :math:`\\zeta^*=\\zeta/\\nu`) and does not depend on these choices.
 
-Hard disks.  A mixture with ``dimension = 2`` (:class:`granvisc.Mixture`; 3 for an object without the
-attribute) is simulated in the plane: velocities and collision directions in x-y (the arrays keep a
+Hard disks.  A mixture with ``dimension = 2`` (:class:`granvisc.Mixture`) is simulated in the plane: velocities and collision directions in x-y (the arrays keep a
 third component, zero throughout), :math:`\\phi` the area fraction,
 :math:`n = \\phi/(v_d\\sum_ix_i\\sigma_i^d)` with :math:`v_2 = \\pi/4`, collision rates
 :math:`\\propto n_j\\sigma_{ij}^{d-1}\\chi_{ij}`, and the reduced units of the contract,
@@ -33,7 +32,7 @@ import warnings
 
 import numpy as np
 
-from granvisc.mixture import DIMENSIONS, unit_ball_volume
+from granvisc.dimensions import DIMENSIONS, FACTS
 
 from . import collide as _collide
 from ._numba import pjit, prange
@@ -49,18 +48,19 @@ __all__ = ["EsmcWarning", "System", "State", "build_system", "new_state", "parti
 #: Below this many particles of a species per replica a warning is issued.
 FEW_PARTICLES = 50
 
-#: Volume of a ball of unit diameter, :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]`, by dimension (the
-#: dimensions of granvisc.mixture.DIMENSIONS, hard disks and spheres): the solid fraction is
+#: Volume of a ball of unit diameter, :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]`, by dimension
+#: (``ball_volume`` of :mod:`granvisc.dimensions`, hard disks and spheres): the solid fraction is
 #: :math:`\\phi = n v_d\\sum_i x_i\\sigma_i^d`.
-BALL_VOLUME = {d: unit_ball_volume(d) for d in DIMENSIONS}
-#: Full solid angle :math:`S_d = 2\\pi^{d/2}/\\Gamma(d/2)` (``PR_RATE`` of :mod:`esmc.collide` is
-#: :math:`S_d\\sigma_{ij}^{d-1}n_j\\chi_{ij}`: the candidates' directions are uniform on the whole sphere).
-SPHERE_AREA = {3: 4.0 * np.pi, 2: 2.0 * np.pi}
+BALL_VOLUME = {d: f.ball_volume for d, f in FACTS.items()}
+#: Full solid angle :math:`S_d = 2\\pi^{d/2}/\\Gamma(d/2)` (``sphere_area`` of :mod:`granvisc.dimensions`;
+#: ``PR_RATE`` of :mod:`esmc.collide` is :math:`S_d\\sigma_{ij}^{d-1}n_j\\chi_{ij}`: the candidates'
+#: directions are uniform on the whole sphere).
+SPHERE_AREA = {d: f.sphere_area for d, f in FACTS.items()}
 
 
 def mixture_dimension(mixture) -> int:
-    """The dimension of ``mixture``: its ``dimension`` attribute (3 if it has none), checked to be 2 or 3."""
-    d = getattr(mixture, "dimension", 3)
+    """The dimension of ``mixture``: its ``dimension`` attribute, checked to be 2 or 3 (none: a ValueError)."""
+    d = getattr(mixture, "dimension", None)
     if isinstance(d, (bool, np.bool_)) or not isinstance(d, (int, np.integer)) or int(d) not in DIMENSIONS:
         raise ValueError(f"the simulation runs in dimension 2 (disks) or 3 (spheres); the mixture has dimension {d!r}")
     return int(d)
@@ -122,7 +122,7 @@ class System:
     sigma: np.ndarray
     phi: float
     reference: tuple
-    dimension: int = 3
+    dimension: int
 
     @property
     def N(self) -> int:

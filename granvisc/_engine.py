@@ -14,12 +14,13 @@ compilation (compiled on first use and cached on disk), and ``prange`` by
 from __future__ import annotations
 
 import importlib
-import math
 import importlib.util
 import inspect
 import os
 import sys
 from pathlib import Path
+
+from .dimensions import FACTS, check_dimension
 
 _HERE = Path(__file__).parent
 #: the kernel's modules, in import order (each imports only the ones before it)
@@ -50,27 +51,37 @@ def _drop_stale_cache() -> None:
     generated = [_HERE / "_generated" / f"{stem}{suffix}.py" for stem in ("pairs", "monodisperse", "fast")
                  for suffix in DIMENSION_SUFFIX.values()]
     sources = (_HERE / "_kernel.py", _HERE / "_kernel_state.py", *[p for p in generated if p.exists()],
-               _HERE / "status.py", _HERE / "fields.py", Path(__file__))
+               _HERE / "status.py", _HERE / "fields.py", _HERE / "dimensions.py", Path(__file__))
     drop_stale_cache(sources, [_HERE / "__pycache__", _HERE / "_generated" / "__pycache__"],
                      _HERE / "__pycache__" / "granvisc-kernel.sha256")
 
 
-#: The generated modules the kernel imports from, and the suffix of their d = 2 twins
-#: (same function names and signatures: ``derivations/_manifest.py``).
-DIMENSION_SUFFIX = {3: "", 2: "_d2"}
+#: The suffix of the generated modules of each dimension (``pairs``, ``pairs_d2``: same function names
+#: and signatures, ``derivations/_manifest.py``), from :mod:`granvisc.dimensions`.
+DIMENSION_SUFFIX = {d: f.module_suffix for d, f in FACTS.items()}
 #: Geometry constants of a kernel module, by dimension (``DIM``, ``BALL_VOLUME``: granvisc._kernel).
-GEOMETRY = {3: {"DIM": 3, "BALL_VOLUME": math.pi / 6.0}, 2: {"DIM": 2, "BALL_VOLUME": math.pi / 4.0}}
+GEOMETRY = {d: {"DIM": d, "BALL_VOLUME": f.ball_volume} for d, f in FACTS.items()}
 
 
-def _generated_twin(fn, dimension: int):
-    """The generated function ``fn`` (a d = 3 one) of ``dimension``: same name, module ``<stem>_d2``."""
-    if dimension == 3:
+def _generated_twin(fn, dimension: int, plain_dimension: int):
+    """The generated function ``fn`` of the kernel as imported (dimension ``plain_dimension``) for ``dimension``.
+
+    Same name, in the module of the same stem and the suffix of ``dimension`` (``fast`` -> ``fast_d2``).
+    """
+    if dimension == plain_dimension:
         return fn
-    mod = importlib.import_module(fn.__module__ + DIMENSION_SUFFIX[dimension])
+    package, _, name = fn.__module__.rpartition(".")
+    stem = name[: len(name) - len(DIMENSION_SUFFIX[plain_dimension])] if DIMENSION_SUFFIX[plain_dimension] else name
+    mod = importlib.import_module(f"{package}.{stem}{DIMENSION_SUFFIX[dimension]}")
     return getattr(mod, fn.__name__)
 
 
-def _kernel_modules(dimension: int = 3, compile: bool = True):
+def _plain_dimension() -> int:
+    """The dimension of the kernel's modules as imported (their ``DIM``: 3)."""
+    return importlib.import_module(KERNEL_MODULES[-1]).DIM
+
+
+def _kernel_modules(dimension: int, compile: bool = True):
     """The kernel's modules for ``dimension``, compiled by Numba or not: {plain module name: twin}.
 
     A twin executes the plain module's source once more into a module of its own
@@ -81,6 +92,7 @@ def _kernel_modules(dimension: int = 3, compile: bool = True):
     if compile:
         import numba
 
+    plain_dimension = _plain_dimension()
     twins = {}  # plain module name -> its twin
     compiled = {}  # (plain module name, function name) -> Numba dispatcher or function
 
@@ -108,7 +120,7 @@ def _kernel_modules(dimension: int = 3, compile: bool = True):
             if not inspect.isfunction(value):
                 continue
             if value.__module__ == name:  # defined here: compiled with this twin's globals
-                if dimension != 3:
+                if dimension != plain_dimension:
                     # Numba's disk cache keys a function by its file, qualified name and bytecode, not by
                     # its globals (DIM, the bound generated functions): a twin of another dimension needs
                     # a name of its own, or the two would load each other's machine code
@@ -117,7 +129,7 @@ def _kernel_modules(dimension: int = 3, compile: bool = True):
             elif value.__module__ in twins:  # imported from a kernel module before: that twin's function
                 setattr(mod, attr, compiled[(value.__module__, value.__name__)])
             elif value.__module__.startswith("granvisc._generated."):  # a generated pair function
-                fn = _generated_twin(value, dimension)
+                fn = _generated_twin(value, dimension, plain_dimension)
                 setattr(mod, attr, njit(fn, fn.__module__, {}))
         if compile and "prange" in vars(mod):
             mod.prange = numba.prange
@@ -125,15 +137,14 @@ def _kernel_modules(dimension: int = 3, compile: bool = True):
     return twins
 
 
-def kernel(engine: str, dimension: int = 3):
-    """The kernel module for ``engine`` in {"python", "numba"} and ``dimension`` in {3, 2}."""
+def kernel(engine: str, dimension: int):
+    """The kernel module for ``engine`` in {"python", "numba"} and ``dimension`` (the mixture's: 2 or 3)."""
     key = (engine, dimension)
     if key not in _loaded:
         if engine not in ("python", "numba"):
             raise ValueError(f"engine must be 'auto', 'python' or 'numba'; got {engine!r}")
-        if dimension not in DIMENSION_SUFFIX:
-            raise ValueError(f"dimension must be one of {sorted(DIMENSION_SUFFIX)}; got {dimension!r}")
-        if engine == "python" and dimension == 3:
+        dimension = check_dimension(dimension)
+        if engine == "python" and dimension == _plain_dimension():
             _loaded[key] = importlib.import_module(KERNEL_MODULES[-1])
         else:
             if engine == "numba":

@@ -31,6 +31,7 @@ from ._generated.monodisperse import reduced_viscosity as mono_viscosity
 from ._kernel_state import (B_, C_, D_, G_, KCOEF_, LM_, LOGT_, MAX_CUMULANT_SHIFT, MU_, NU_, NW1, NW2, RB_, RBIJ_,
                             RHS_, SCALE_, SIG_, TAU_, X_, ZETA_, frequency_scale, homogeneous_eval, residual2, root_n,
                             solve2, solve_linear)
+from .dimensions import dimension_facts
 from .fields import ETA, ETA_COLLISIONAL, ETA_KINETIC, NSCALARS, PRESSURE, ZETA
 from .status import (LARGE_CUMULANT, LARGE_CUMULANT_THRESHOLD, NEGATIVE_ETA, NEGATIVE_ETA_K, NO_CONVERGENCE, NO_ROOT,
                      NOT_FINITE, OK, SINGULAR)
@@ -43,11 +44,12 @@ __all__ = ["solve_point", "solve_many", "NW1", "NW2", "NU_", "MU_", "SCALE_", "f
 prange = range
 
 #: The dimension d of this copy of the kernel and the volume v_d of a ball of unit diameter
-#: (pi/6; pi/4 for disks).  This module, as imported, is the d = 3 kernel; granvisc._engine makes
-#: the d = 2 kernel from the same source by setting these two names and binding the generated
-#: functions of the ``*_d2`` modules (same names and signatures) in place of the d = 3 ones.
+#: (:mod:`granvisc.dimensions`: pi/6; pi/4 for disks).  This module, as imported, is the d = 3 kernel
+#: (it imports the d = 3 generated modules); granvisc._engine makes the d = 2 kernel from the same
+#: source by setting these two names and binding the generated functions of the ``*_d2`` modules
+#: (same names and signatures) in place of the d = 3 ones.
 DIM = 3
-BALL_VOLUME = pi / 6.0
+BALL_VOLUME = dimension_facts(DIM).ball_volume
 
 #: Numba options beyond the library's defaults (granvisc._engine), by function
 NUMBA_FUNCTION_OPTIONS = {"solve_many": {"parallel": True}}

@@ -25,6 +25,8 @@ from typing import Callable
 
 import numpy as np
 
+from .dimensions import FACTS
+
 ContactModel = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 __all__ = ["carnahan_starling", "jenkins_mancini", "boltzmann", "resolve", "evaluate", "MODELS", "MODEL_DIMENSIONS", "DEFAULT"]
@@ -140,11 +142,12 @@ MODEL_DIMENSIONS: dict[str, tuple] = {
     "jenkins-mancini": (2,),
     "boltzmann": (2, 3),
 }
-#: The default model of each dimension: Carnahan-Starling (51) for spheres, Jenkins-Mancini for disks.
-DEFAULT = {3: "carnahan-starling", 2: "jenkins-mancini"}
+#: The default model of each dimension: Carnahan-Starling (51) for spheres, Jenkins-Mancini for disks
+#: (``default_contact`` of :mod:`granvisc.dimensions`).
+DEFAULT = {d: f.default_contact for d, f in FACTS.items()}
 
 
-def resolve(contact, dimension: int = 3) -> ContactModel:
+def resolve(contact, dimension: int) -> ContactModel:
     """Turn a ``contact=`` argument (a name in :data:`MODELS` or a callable) into a model.
 
     ``None`` is the default model of the ``dimension`` (:data:`DEFAULT`); a named model

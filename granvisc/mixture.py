@@ -33,29 +33,26 @@ import numpy as np
 
 from . import contact as _contact
 from . import defaults as _defaults
+from .dimensions import DIMENSIONS, FACTS, check_dimension, dimension_facts
 
 __all__ = ["Mixture", "GranviscWarning", "PHI_MAX", "PHI_WARN", "DIMENSIONS", "PHI_LIMITS", "unit_ball_volume"]
 
-#: The dimensions the library knows: hard disks (2) and hard spheres (3, the seed paper's).
-DIMENSIONS = (2, 3)
-#: Solid fraction at and above which the input is refused, and above which a warning is issued
-#: (outside the fluid range where Enskog theory has been tested against simulations), by dimension.
-#: Spheres: the fluid branch ends near freezing (0.494) and random close packing (0.64).  Disks:
-#: the fluid branch ends near 0.70 (the liquid-hexatic transition), random close packing near 0.82.
-PHI_LIMITS = {3: (0.6, 0.5), 2: (0.8, 0.65)}
+#: Solid fraction at and above which the input is refused, and above which a warning is issued,
+#: by dimension: (phi_max, phi_warn) of :mod:`granvisc.dimensions` (the reasons are given there).
+PHI_LIMITS = {d: (f.phi_max, f.phi_warn) for d, f in FACTS.items()}
 #: The 3-d limits (the seed paper's case), kept as names of their own.
 PHI_MAX, PHI_WARN = PHI_LIMITS[3]
 
 
 def unit_ball_volume(dimension: int) -> float:
-    """Volume :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]` of a ball of unit diameter: :math:`\\pi/6` (d = 3), :math:`\\pi/4` (d = 2)."""
-    return {3: np.pi / 6.0, 2: np.pi / 4.0}[dimension]
+    """Volume :math:`v_d = \\pi^{d/2}/[2^d\\Gamma(d/2+1)]` of a ball of unit diameter: :math:`\\pi/6` (d = 3), :math:`\\pi/4` (d = 2).
+
+    (:attr:`granvisc.dimensions.DimensionFacts.ball_volume`; another ``dimension`` is a ``ValueError``.)
+    """
+    return dimension_facts(dimension).ball_volume
 
 
-def _check_dimension(dimension) -> int:
-    if isinstance(dimension, bool) or not isinstance(dimension, numbers.Integral) or int(dimension) not in DIMENSIONS:
-        raise ValueError(f"dimension must be 2 (hard disks) or 3 (hard spheres); got {dimension!r}")
-    return int(dimension)
+_check_dimension = check_dimension
 #: Tolerance on the sum of the mole fractions.
 FRACTION_SUM_TOL = 1e-9
 

@@ -60,4 +60,4 @@ def test_one_compiled_specialisation_for_every_input_layout():
     gv.shear_viscosity(gv.Mixture(mass_ratio=np.linspace(1, 4, 100), phi=0.2, alpha=0.8), engine="numba")
     gv.homogeneous_state(gv.Mixture(mass_ratio=2.0, phi=np.linspace(0, 0.3, 100), alpha=0.9), engine="numba")
     gv.kinetic_viscosity(gv.Mixture(masses=[1, 2, 3], phi=np.linspace(0, 0.3, 100), alpha=0.8), "free", engine="numba")
-    assert len(_engine.kernel("numba").solve_many.signatures) == 1
+    assert len(_engine.kernel("numba", 3).solve_many.signatures) == 1

@@ -93,7 +93,7 @@ def test_status_bits_are_defined_once():
         for n in bits:
             if hasattr(mod, n):
                 assert getattr(mod, n) == getattr(status, n)
-    twin = _engine.kernel("numba") if _numba_available() else None
+    twin = _engine.kernel("numba", 3) if _numba_available() else None
     if twin is not None:
         assert twin.NO_ROOT == status.NO_ROOT and twin.LARGE_CUMULANT_THRESHOLD == status.LARGE_CUMULANT_THRESHOLD
 

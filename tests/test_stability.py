@@ -174,7 +174,7 @@ def test_no_jumps_between_neighbouring_points(alpha, mr, sr, x1, phi, which):
 
 def _scan(mix, cumulants, lo, hi, n=4001):
     """The kernel's residual zeta_1 - zeta_2 on a grid of ln(T1/T2); (grid, values)."""
-    K = _engine.kernel("python")
+    K = _engine.kernel("python", 3)
     m = mix.masses.reshape(2).copy()
     x = mix.fractions.reshape(2).copy()
     d = mix.diameters.reshape(2).copy()
@@ -213,7 +213,7 @@ def test_root_is_found_where_it_exists(alpha, mr, sr, x1, phi):
     i = np.searchsorted(grid, rm)
     # the solver's root lies in the scan's bracket (1e-12: rounding of a residual that vanishes there)
     assert F[i - 1] <= 1e-12 and F[i] >= -1e-12
-    reach = _engine.kernel("python").MAX_CUMULANT_SHIFT
+    reach = _engine.kernel("python", 3).MAX_CUMULANT_SHIFT
     g, Fc = _scan(mix, True, rm - reach, rm + reach, 801)
     ok = np.isfinite(Fc)
     sign_change = ok[:-1] & ok[1:] & (np.sign(Fc[:-1]) * np.sign(Fc[1:]) <= 0)
