@@ -34,7 +34,8 @@ AUTO_NUMBA_MIN_POINTS = 64
 #: Newton Jacobian takes s of them), so a single 100-species point (1e6) is far above it.
 AUTO_NUMBA_MIN_COST = AUTO_NUMBA_MIN_POINTS * 2**3
 
-#: Numba options of every compiled kernel function (a kernel module's ``NUMBA_FUNCTION_OPTIONS`` adds to them)
+#: Numba options of every compiled kernel function (a kernel module's ``NUMBA_FUNCTION_OPTIONS`` adds to them,
+#: by function name: its own functions' and those of the generated functions it imports)
 NUMBA_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 
@@ -130,7 +131,7 @@ def _kernel_modules(dimension: int, compile: bool = True):
                 setattr(mod, attr, compiled[(value.__module__, value.__name__)])
             elif value.__module__.startswith("granvisc._generated."):  # a generated pair function
                 fn = _generated_twin(value, dimension, plain_dimension)
-                setattr(mod, attr, njit(fn, fn.__module__, {}))
+                setattr(mod, attr, njit(fn, fn.__module__, extra))  # options: by the generated function's name
         if compile and "prange" in vars(mod):
             mod.prange = numba.prange
         twins[plain] = mod

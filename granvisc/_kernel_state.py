@@ -18,6 +18,16 @@ import numpy as np
 from ._generated.fast import cooling_maxwell_pair, cooling_maxwell_self, homogeneous_pair, homogeneous_self
 from .status import NO_CONVERGENCE, NO_ROOT, OK
 
+#: Numba options beyond the library's defaults (granvisc._engine), by function (the generated pair
+#: functions by the name imported here).  ``inline="always"``: the binary root search evaluates
+#: :func:`state2` about 9 times per point, and as separate functions it and the generated pair
+#: terms cost a call each (arguments and tuple results through memory): inlined into the secant,
+#: bracketing and Brent loops the compiled N = 1 kernel takes about 0.75-0.8 of the CPU time per point.
+#: The arithmetic is the same (Numba inlines its own IR; no fast-math), so the results are bit for bit
+#: those of the calls.
+NUMBA_FUNCTION_OPTIONS = {name: {"inline": "always"} for name in (
+    "state2", "residual2", "homogeneous_pair", "homogeneous_self", "cooling_maxwell_pair", "cooling_maxwell_self")}
+
 def solve_linear(A, b, x, s):
     """Solve A x = b (s x s) by Gaussian elimination with partial pivoting; A, b are overwritten.
 

@@ -190,3 +190,23 @@ MUTANTS = [
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.0)",
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.01)", ESMC_STAGES, ESMC_SLOW),
 ]
+
+#: tests of hard disks through the public API against the literature's closed forms (tests/test_dimension2.py)
+DISKS = ["tests/test_dimension2.py"]
+
+# ------------------------------------------------------------------ the d = 2 path (hard disks)
+MUTANTS += [
+    # v_2 = pi/4 (granvisc.dimensions): the number density n = phi/(v_d sum x sigma^d) of the kernel and the
+    # Mixture, so the collisional parts of eta* and p* (test_disk_pressure, test_dense_elastic_disks_gass)
+    _m("d2-ball-volume-1pct", "kernel", "granvisc/dimensions.py",
+       "ball_volume=math.pi / 4.0,", "ball_volume=1.01 * math.pi / 4.0,", DISKS),
+    # Jenkins-Mancini's 9/16 (granvisc.contact): Henderson's chi of one species (test_contact_values_of_disks)
+    _m("d2-contact-jenkins-mancini-1pct", "contact values", "granvisc/contact.py",
+       "9.0 / 16.0 * phi[..., None, None] * r / one**2", "9.0 / 16.16 * phi[..., None, None] * r / one**2", DISKS),
+    # the collision frequency of disks x_j sigma_ij chi_ij in the kernel (sigma^(d-1)): the contact value's weight
+    _m("d2-kernel-frequency-uses-x-i", "kernel", "granvisc/_kernel.py",
+       "nu[i, j] = x[j] * sig[i, j] * chi[i, j]", "nu[i, j] = x[i] * sig[i, j] * chi[i, j]", DISKS),
+    # nu = sqrt(pi) n sigma_12 v0 of the reduced units of disks (the dilute elastic eta* = 1 exactly)
+    _m("d2-reduced-units-1pct", "kernel", "granvisc/_kernel.py",
+       "nu_ref = sqrt(pi) * sig[ref_a, ref_b] * v0", "nu_ref = sqrt(pi) * sig[ref_a, ref_b] * v0 * 1.01", DISKS),
+]
