@@ -51,13 +51,11 @@ prange = range
 DIM = 3
 BALL_VOLUME = dimension_facts(DIM).ball_volume
 
-#: Numba options beyond the library's defaults (granvisc._engine), by function (the generated pair
-#: functions by the name imported here): ``solve_many`` runs its chunks in parallel; the per-point
-#: work and the generated first-order pair terms are inlined into it (no call per point or pair
-#: term; same arithmetic, see granvisc._kernel_state.NUMBA_FUNCTION_OPTIONS).
-NUMBA_FUNCTION_OPTIONS = {"solve_many": {"parallel": True},
-                          **{name: {"inline": "always"} for name in (
-                              "solve_point", "viscosity_pair", "viscosity_self", "kinetic_pair", "kinetic_self")}}
+#: Numba options beyond the library's defaults (granvisc._engine), by function: ``solve_many`` runs
+#: its chunks in parallel, with :func:`solve_point` inlined into its loop (a call per point passes nine
+#: array views, each reference-counted; inlined, the compiled N = 1 kernel takes about 0.8 of the CPU
+#: time per point, for a few seconds more of a cold compile per dimension; same arithmetic, bit for bit).
+NUMBA_FUNCTION_OPTIONS = {"solve_many": {"parallel": True}, "solve_point": {"inline": "always"}}
 
 
 # ------------------------------------------------------------------ one point

@@ -20,13 +20,15 @@ from .status import NO_CONVERGENCE, NO_ROOT, OK
 
 #: Numba options beyond the library's defaults (granvisc._engine), by function (the generated pair
 #: functions by the name imported here).  ``inline="always"``: the binary root search evaluates
-#: :func:`state2` about 9 times per point, and as separate functions it and the generated pair
-#: terms cost a call each (arguments and tuple results through memory): inlined into the secant,
-#: bracketing and Brent loops the compiled N = 1 kernel takes about 0.75-0.8 of the CPU time per point.
-#: The arithmetic is the same (Numba inlines its own IR; no fast-math), so the results are bit for bit
-#: those of the calls.
+#: :func:`state2` about 9 times per point (secant steps, :func:`_secant2` and :func:`root2`), and as
+#: separate functions it and the generated pair terms cost a call each (five arrays and tuple results
+#: through memory); inlined there (with granvisc._kernel's ``solve_point`` inlined into its loop) the
+#: compiled N = 1 kernel takes about 0.75-0.8 of the CPU time per point.  The arithmetic is the same
+#: (Numba inlines its own IR; no fast-math), so the results are bit for bit those of the calls.  The
+#: rare robust path (bracketing, Brent) calls :func:`residual2`, one compiled function, so that the
+#: inlined copies (and the cold compile time) stay few.
 NUMBA_FUNCTION_OPTIONS = {name: {"inline": "always"} for name in (
-    "state2", "residual2", "homogeneous_pair", "homogeneous_self", "cooling_maxwell_pair", "cooling_maxwell_self")}
+    "state2", "homogeneous_pair", "homogeneous_self", "cooling_maxwell_pair", "cooling_maxwell_self")}
 
 def solve_linear(A, b, x, s):
     """Solve A x = b (s x s) by Gaussian elimination with partial pivoting; A, b are overwritten.
@@ -414,7 +416,7 @@ def _secant2(r0, f0, r1, tol, tol_abs, m, x, alpha, cumulants, W1, W2):
     """
     slope = 0.0
     for _ in range(20):
-        f1 = residual2(r1, m, x, alpha, cumulants, W1, W2)
+        f1 = state2(r1, m, x, alpha, cumulants, W1, W2, True)  # residual2, written out: inlined here (see NUMBA_FUNCTION_OPTIONS)
         if not isfinite(f1):
             return r1, False, slope
         if f1 == 0.0:
@@ -443,7 +445,7 @@ def root2(m, x, alpha, cumulants, W1, W2):
     over: the Maxwellian root to full accuracy, then outward bracketing and
     Brent with a pole check.
     """
-    f0 = residual2(0.0, m, x, alpha, False, W1, W2)
+    f0 = state2(0.0, m, x, alpha, False, W1, W2, True)  # residual2
     if not isfinite(f0):
         return 0.0, NO_ROOT
     # a start for the problem with cumulants needs ~1e-2 absolute; the answer 1e-13 relative
@@ -452,7 +454,7 @@ def root2(m, x, alpha, cumulants, W1, W2):
     if ok and not cumulants:
         return rm, OK
     if ok:
-        fc = residual2(rm, m, x, alpha, True, W1, W2)
+        fc = state2(rm, m, x, alpha, True, W1, W2, True)  # residual2
         if isfinite(fc):
             rc, okc, _ = _secant2(rm, fc, rm - fc / slope, 1e-13, 1e-300, m, x, alpha, True, W1, W2)
             if okc and abs(rc - rm) < 0.5:

@@ -219,3 +219,53 @@ def test_granvisc_and_derivations_have_no_import_circles():
     assert len(graph) > 20  # the scan found the packages' modules (about 60), not an empty folder
     circles = _circles(graph)
     assert not circles, "import circles:\n" + "\n".join(circles)
+
+
+# ------------------------------------------------------------------ one table of dimension facts
+def _dimension_literals(path: Path, shown: str | None = None) -> list:
+    """Code (not comments or docstrings) in ``path`` that writes a fact of granvisc.dimensions itself.
+
+    The unit-ball volumes pi/6 and pi/4, the sphere areas 4 pi and 2 pi, the module suffix "_d2";
+    each hit as ``shown:line: what`` (``shown``: the path relative to the repository by default).
+    """
+    shown = shown or str(path.relative_to(ROOT))
+    def is_pi(node):
+        return (isinstance(node, ast.Name) and node.id == "pi") or (isinstance(node, ast.Attribute) and node.attr == "pi")
+
+    def is_num(node, values):
+        return isinstance(node, ast.Constant) and type(node.value) in (int, float) and node.value in values
+
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.BinOp):
+            if isinstance(node.op, ast.Div) and is_pi(node.left) and is_num(node.right, (4, 6)):
+                found.append(f"{shown}:{node.lineno}: pi / {node.right.value}")
+            if isinstance(node.op, ast.Mult) and (
+                    (is_pi(node.left) and is_num(node.right, (2, 4))) or (is_pi(node.right) and is_num(node.left, (2, 4)))):
+                found.append(f"{shown}:{node.lineno}: a sphere area (2 or 4 times pi)")
+        elif isinstance(node, ast.Constant) and node.value == "_d2":
+            found.append(f"{shown}:{node.lineno}: the module suffix '_d2'")
+    return found
+
+
+def test_dimension_facts_are_written_once():
+    """granvisc and esmc read the ball volumes, sphere areas and module suffixes from granvisc.dimensions.
+
+    (Formulas in which 2 pi is not a sphere area - the angle of a uniform direction in esmc.rng -
+    are listed in ``NOT_DIMENSION_FACTS``.)
+    """
+    NOT_DIMENSION_FACTS = {"esmc/rng.py"}  # 2 pi u: a uniform angle (Box-Muller), not the circle's length
+    paths = [p for package in ("granvisc", "esmc") for p in sorted((ROOT / package).rglob("*.py"))
+             if "_generated" not in p.parts and p.name != "dimensions.py"
+             and str(p.relative_to(ROOT)) not in NOT_DIMENSION_FACTS]
+    assert len(paths) > 20  # the scan found the packages
+    found = [hit for p in paths for hit in _dimension_literals(p)]
+    assert not found, "dimension facts written outside granvisc/dimensions.py:\n" + "\n".join(found)
+
+
+def test_dimension_literal_finder_finds_planted_copies(tmp_path):
+    """The finder sees pi/6, 4 pi and "_d2" in code and not in a docstring (so the test above can fail)."""
+    src = tmp_path / "m.py"
+    src.write_text('"""pi / 6 in a docstring is fine."""\nimport math\nv = math.pi / 6.0\ns = 4.0 * np.pi\nname = "_d2"\n')
+    hits = _dimension_literals(src, shown="m.py")
+    assert hits == ["m.py:3: pi / 6.0", "m.py:4: a sphere area (2 or 4 times pi)", "m.py:5: the module suffix '_d2'"]

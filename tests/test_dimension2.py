@@ -202,3 +202,87 @@ def test_a_state_of_disks_is_refused_for_spheres():
     state = gv.homogeneous_state(disks)
     with pytest.raises(ValueError, match="dimension 2; this mixture has dimension 3"):
         gv.shear_viscosity(spheres, state=state)
+
+
+# ------------------------------------------------------------------ the table of dimension facts
+@pytest.mark.parametrize("d", [2, 3])
+def test_dimension_table_geometry_is_the_gamma_function_forms(d):
+    """S_d = 2 pi^(d/2)/Gamma(d/2) and v_d = pi^(d/2)/(2^d Gamma(d/2 + 1)) (unit diameter), and v_d = S_d/(d 2^d).
+
+    Tolerance: math.gamma and the powers round at ~1e-16; 4e-16 relative is two units in the last place.
+    """
+    from granvisc.dimensions import dimension_facts
+
+    f = dimension_facts(d)
+    assert f.dimension == d
+    assert f.sphere_area == pytest.approx(2 * math.pi ** (d / 2) / math.gamma(d / 2), rel=4e-16, abs=0)
+    assert f.ball_volume == pytest.approx(math.pi ** (d / 2) / (2**d * math.gamma(d / 2 + 1)), rel=4e-16, abs=0)
+    assert f.ball_volume == pytest.approx(f.sphere_area / (d * 2**d), rel=4e-16, abs=0)
+
+
+def test_dimension_table_literature_values():
+    """The values a reader checks by eye: 4 pi, pi/6, Carnahan-Starling, 5/8 (spheres); 2 pi, pi/4, Jenkins-Mancini, 1 (disks)."""
+    from granvisc.dimensions import DIMENSIONS, dimension_facts
+
+    assert DIMENSIONS == (2, 3)
+    s, k = dimension_facts(3), dimension_facts(2)
+    assert (s.sphere_area, s.ball_volume, s.default_contact, s.dilute_elastic_eta) == (
+        4 * math.pi, math.pi / 6, "carnahan-starling", 5 / 8)
+    assert (k.sphere_area, k.ball_volume, k.default_contact, k.dilute_elastic_eta) == (
+        2 * math.pi, math.pi / 4, "jenkins-mancini", 1.0)
+    assert (s.fraction, k.fraction) == ("volume fraction", "area fraction")
+    assert (s.phi_max, s.phi_warn, k.phi_max, k.phi_warn) == (0.6, 0.5, 0.8, 0.65)
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_dimension_table_is_what_the_library_uses(d):
+    """Mixture, contact models, kernel geometry and the simulation read the table (no second copy)."""
+    from esmc import state as esmc_state
+    from granvisc import _engine
+    from granvisc.dimensions import dimension_facts
+    from granvisc.mixture import PHI_LIMITS, unit_ball_volume
+
+    f = dimension_facts(d)
+    mix = gv.Mixture(phi=0.2, alpha=0.9, dimension=d)
+    assert mix.contact_model is gv.contact.MODELS[f.default_contact]
+    assert unit_ball_volume(d) == f.ball_volume and PHI_LIMITS[d] == (f.phi_max, f.phi_warn)
+    assert _engine.GEOMETRY[d] == {"DIM": d, "BALL_VOLUME": f.ball_volume}
+    assert (esmc_state.BALL_VOLUME[d], esmc_state.SPHERE_AREA[d]) == (f.ball_volume, f.sphere_area)
+    # the dilute elastic first-Sonine eta* of the table is the library's (and the literature's, above)
+    r = gv.shear_viscosity(gv.Mixture(masses=[1.0], fractions=[1.0], phi=0.0, alpha=1.0, dimension=d))
+    assert float(r.eta) == pytest.approx(f.dilute_elastic_eta, rel=1e-14)  # rounding of the closed form
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_dimension_table_names_the_generated_modules(d):
+    """Every generated module of the table (and its 50-digit twin) exists, and the kernel binds those of d."""
+    import importlib
+
+    from granvisc.dimensions import GENERATED_STEMS, dimension_facts
+
+    f = dimension_facts(d)
+    assert len(f.modules) == len(f.mp_modules) == len(GENERATED_STEMS)
+    for name in f.modules + f.mp_modules:
+        assert importlib.import_module(name).__name__ == name
+    assert f.module("pairs") == ("granvisc._generated.pairs" if d == 3 else "granvisc._generated.pairs_d2")
+    with pytest.raises(ValueError, match="stem must be one of"):
+        f.module("pair")
+    from granvisc import _engine
+
+    assert _engine.kernel("python", d).viscosity_pair.__module__ == f.module("fast")
+
+
+@pytest.mark.parametrize("bad", [1, 4, 0, -3, True, False, 2.0, "3", None, 3.5])
+def test_dimension_facts_refuse_other_dimensions(bad):
+    from granvisc.dimensions import dimension_facts
+
+    with pytest.raises(ValueError, match=r"dimension must be 2 \(hard disks\) or 3 \(hard spheres\); got"):
+        dimension_facts(bad)
+    with pytest.raises(ValueError, match=r"dimension must be 2 \(hard disks\) or 3 \(hard spheres\); got"):
+        gv.Mixture(phi=0.2, alpha=0.9, dimension=bad)
+
+
+def test_dimension_facts_accept_numpy_integers():
+    from granvisc.dimensions import dimension_facts
+
+    assert dimension_facts(np.int64(2)).dimension == 2 and type(dimension_facts(np.int32(3)).dimension) is int
