@@ -205,8 +205,16 @@ MUTANTS += [
        "9.0 / 16.0 * phi[..., None, None] * r / one**2", "9.0 / 16.16 * phi[..., None, None] * r / one**2", DISKS),
     # the collision frequency of disks x_j sigma_ij chi_ij in the kernel (sigma^(d-1)): the contact value's weight
     _m("d2-kernel-frequency-uses-x-i", "kernel", "granvisc/_kernel.py",
-       "nu[i, j] = x[j] * sig[i, j] * chi[i, j]", "nu[i, j] = x[i] * sig[i, j] * chi[i, j]", DISKS),
+       "nu[i, j] = x[j] * sig[i, j] * chi[i, j]", "nu[i, j] = x[i] * sig[i, j] * chi[i, j]",
+       ["tests/test_dimension2.py::test_tracer_limit_of_disks"]),  # x1 = 1e-9; the other tests of disks let it pass
     # nu = sqrt(pi) n sigma_12 v0 of the reduced units of disks (the dilute elastic eta* = 1 exactly)
     _m("d2-reduced-units-1pct", "kernel", "granvisc/_kernel.py",
        "nu_ref = sqrt(pi) * sig[ref_a, ref_b] * v0", "nu_ref = sqrt(pi) * sig[ref_a, ref_b] * v0 * 1.01", DISKS),
+]
+MUTANTS += [
+    # S_2 = 2 pi (granvisc.dimensions): the candidates' rate S_d sigma_ij^(d-1) n_j chi_ij of the simulation of disks
+    # (esmc.state); 2 % is 10 Poisson errors of the equilibrium collision count (1 % would be 5)
+    _m("d2-sim-sphere-area-2pct", "acceptance", "granvisc/dimensions.py",
+       "sphere_area=2.0 * math.pi,", "sphere_area=1.02 * 2.0 * math.pi,",
+       ["tests/test_esmc_2d.py", "-k", "collision_frequency_is_the_enskog_rate_of_disks"]),
 ]
