@@ -111,7 +111,7 @@ def bin_means(series: np.ndarray):
     return series[0, :, S_NU], means, filled
 
 
-def timeseries(series: np.ndarray, s: int, dim: int = 3) -> dict:
+def timeseries(series: np.ndarray, s: int, dim: int) -> dict:
     """The per-bin time series (reduced units) from the accumulated series of ``s`` species in dimension ``dim``.
 
     Returns a dict of arrays: ``s`` (nbins) the :math:`\\nu`-time at the end of each
