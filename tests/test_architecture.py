@@ -82,3 +82,190 @@ def test_the_command_lines_import_no_private_names():
                 assert not [a.name for a in node.names if a.name.startswith("_")], (path.name, node.module)
     tree = ast.parse((ROOT / "esmc" / "cli.py").read_text())
     assert not [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module == "granvisc.sweep"]
+
+
+# ------------------------------------------------------------------ import circles
+#: the packages whose modules may not import each other in a circle (derivations -> generated code -> granvisc)
+CIRCLE_FREE_PACKAGES = ("granvisc", "derivations")
+
+
+def _module_files(package: str) -> dict:
+    """{dotted module name: path} of every module of ``package`` (subpackages included; a package is its __init__)."""
+    files = {}
+    for path in sorted((ROOT / package).rglob("*.py")):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        if "__pycache__" in parts:
+            continue
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        files[".".join(parts)] = path
+    return files
+
+
+def _import_edges(name: str, path: Path, known: set) -> set:
+    """The modules of ``known`` that module ``name`` (file ``path``) imports, anywhere in it.
+
+    Module-level and function-level imports, absolute and relative.  ``import a.b`` and
+    ``from a import b`` where ``a.b`` is a module import ``a.b``; ``from a import f`` (f not a
+    module) imports ``a`` (a package: its ``__init__``).  The parent packages that Python
+    initialises on the way are not counted: they are initialised before any of their modules runs.
+    """
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    edges = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            edges.update(a.name for a in node.names if a.name in known)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")
+                base = base[: len(base) - (node.level - 1)]
+                source = ".".join(base + ([node.module] if node.module else []))
+            else:
+                source = node.module
+            for alias in node.names:
+                sub = f"{source}.{alias.name}"
+                if sub in known:
+                    edges.add(sub)
+                elif source in known:
+                    edges.add(source)
+    edges.discard(name)
+    return edges
+
+
+def _import_graph() -> dict:
+    files = {}
+    for package in CIRCLE_FREE_PACKAGES:
+        files.update(_module_files(package))
+    known = set(files)
+    return {name: _import_edges(name, path, known) for name, path in files.items()}
+
+
+def _circles(graph: dict) -> list:
+    """The import circles of ``graph``: one shortest closed path per strongly connected component (Tarjan)."""
+    index, low, stack, on_stack, components = {}, {}, [], set(), []
+
+    def visit(v):  # recursion depth <= number of modules (about 60)
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                components.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    circles = []
+    for comp in components:
+        inside = set(comp)
+        start = comp[0]
+        # breadth-first from start back to start inside the component: a shortest circle through it
+        prev, frontier, found = {start: None}, [start], None
+        while frontier and found is None:
+            nxt = []
+            for v in frontier:
+                for w in sorted(graph[v] & inside):
+                    if w == start:
+                        found = v
+                        break
+                    if w not in prev:
+                        prev[w] = v
+                        nxt.append(w)
+                if found is not None:
+                    break
+            frontier = nxt
+        path = [start]
+        v = found
+        while v is not None and v != start:
+            path.append(v)
+            v = prev[v]
+        circles.append(" -> ".join([start] + path[1:][::-1] + [start]) + f"   (component: {', '.join(comp)})")
+    return circles
+
+
+def test_import_circle_finder_finds_a_planted_circle():
+    """The finder reports a circle of three and ignores a chain (so the test below can fail)."""
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}, "e": set()}
+    assert _circles(graph) == ["a -> b -> c -> a   (component: a, b, c)"]
+    assert _circles({"a": {"b"}, "b": set()}) == []
+
+
+def test_import_edges_resolve_relative_and_function_level_imports(tmp_path):
+    """``from . import x``, ``from .x import f``, ``from .. import y`` and an import inside a function are edges."""
+    pkg = tmp_path / "p" / "q"
+    pkg.mkdir(parents=True)
+    src = pkg / "m.py"
+    src.write_text("from . import x\nfrom .z import f\nfrom .. import y\ndef g():\n    import p.w\n")
+    known = {"p", "p.y", "p.w", "p.q", "p.q.x", "p.q.z", "p.q.m"}
+    assert _import_edges("p.q.m", src, known) == {"p.q.x", "p.q.z", "p.y", "p.w"}
+
+
+def test_granvisc_and_derivations_have_no_import_circles():
+    """No module of granvisc/ or derivations/ imports itself through others (module- or function-level)."""
+    graph = _import_graph()
+    assert len(graph) > 20  # the scan found the packages' modules (about 60), not an empty folder
+    circles = _circles(graph)
+    assert not circles, "import circles:\n" + "\n".join(circles)
+
+
+# ------------------------------------------------------------------ one table of dimension facts
+def _dimension_literals(path: Path, shown: str | None = None) -> list:
+    """Code (not comments or docstrings) in ``path`` that writes a fact of granvisc.dimensions itself.
+
+    The unit-ball volumes pi/6 and pi/4, the sphere areas 4 pi and 2 pi, the module suffix "_d2";
+    each hit as ``shown:line: what`` (``shown``: the path relative to the repository by default).
+    """
+    shown = shown or str(path.relative_to(ROOT))
+    def is_pi(node):
+        return (isinstance(node, ast.Name) and node.id == "pi") or (isinstance(node, ast.Attribute) and node.attr == "pi")
+
+    def is_num(node, values):
+        return isinstance(node, ast.Constant) and type(node.value) in (int, float) and node.value in values
+
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.BinOp):
+            if isinstance(node.op, ast.Div) and is_pi(node.left) and is_num(node.right, (4, 6)):
+                found.append(f"{shown}:{node.lineno}: pi / {node.right.value}")
+            if isinstance(node.op, ast.Mult) and (
+                    (is_pi(node.left) and is_num(node.right, (2, 4))) or (is_pi(node.right) and is_num(node.left, (2, 4)))):
+                found.append(f"{shown}:{node.lineno}: a sphere area (2 or 4 times pi)")
+        elif isinstance(node, ast.Constant) and node.value == "_d2":
+            found.append(f"{shown}:{node.lineno}: the module suffix '_d2'")
+    return found
+
+
+def test_dimension_facts_are_written_once():
+    """granvisc and esmc read the ball volumes, sphere areas and module suffixes from granvisc.dimensions.
+
+    (Formulas in which 2 pi is not a sphere area - the angle of a uniform direction in esmc.rng -
+    are listed in ``NOT_DIMENSION_FACTS``.)
+    """
+    NOT_DIMENSION_FACTS = {"esmc/rng.py"}  # 2 pi u: a uniform angle (Box-Muller), not the circle's length
+    paths = [p for package in ("granvisc", "esmc") for p in sorted((ROOT / package).rglob("*.py"))
+             if "_generated" not in p.parts and p.name != "dimensions.py"
+             and str(p.relative_to(ROOT)) not in NOT_DIMENSION_FACTS]
+    assert len(paths) > 20  # the scan found the packages
+    found = [hit for p in paths for hit in _dimension_literals(p)]
+    assert not found, "dimension facts written outside granvisc/dimensions.py:\n" + "\n".join(found)
+
+
+def test_dimension_literal_finder_finds_planted_copies(tmp_path):
+    """The finder sees pi/6, 4 pi and "_d2" in code and not in a docstring (so the test above can fail)."""
+    src = tmp_path / "m.py"
+    src.write_text('"""pi / 6 in a docstring is fine."""\nimport math\nv = math.pi / 6.0\ns = 4.0 * np.pi\nname = "_d2"\n')
+    hits = _dimension_literals(src, shown="m.py")
+    assert hits == ["m.py:3: pi / 6.0", "m.py:4: a sphere area (2 or 4 times pi)", "m.py:5: the module suffix '_d2'"]
