@@ -24,6 +24,8 @@ from pathlib import Path
 _HERE = Path(__file__).parent
 #: the kernel's modules, in import order (each imports only the ones before it)
 KERNEL_MODULES = ("granvisc._kernel_state", "granvisc._kernel")
+#: the Sonine-order engine (the order-N solve of one point, granvisc._sonine_kernel), loaded the same way
+SONINE_MODULES = ("granvisc._sonine_kernel",)
 _loaded = {}
 
 #: below this many binary points the plain-Python engine is used by ``engine="auto"``
@@ -47,9 +49,11 @@ def _drop_stale_cache() -> None:
     """
     from runkit.numba_cache import drop_stale_cache
 
-    generated = [_HERE / "_generated" / f"{stem}{suffix}.py" for stem in ("pairs", "monodisperse", "fast")
+    generated = [_HERE / "_generated" / f"{stem}{suffix}.py"
+                 for stem in ("pairs", "monodisperse", "fast", "sonine", "sonine_enskog")
                  for suffix in DIMENSION_SUFFIX.values()]
-    sources = (_HERE / "_kernel.py", _HERE / "_kernel_state.py", *[p for p in generated if p.exists()],
+    sources = (_HERE / "_kernel.py", _HERE / "_kernel_state.py", _HERE / "_sonine_kernel.py",
+               *[p for p in generated if p.exists()],
                _HERE / "status.py", _HERE / "fields.py", Path(__file__))
     drop_stale_cache(sources, [_HERE / "__pycache__", _HERE / "_generated" / "__pycache__"],
                      _HERE / "__pycache__" / "granvisc-kernel.sha256")
@@ -70,7 +74,7 @@ def _generated_twin(fn, dimension: int):
     return getattr(mod, fn.__name__)
 
 
-def _kernel_modules(dimension: int = 3, compile: bool = True):
+def _kernel_modules(dimension: int = 3, compile: bool = True, modules=KERNEL_MODULES):
     """The kernel's modules for ``dimension``, compiled by Numba or not: {plain module name: twin}.
 
     A twin executes the plain module's source once more into a module of its own
@@ -92,7 +96,7 @@ def _kernel_modules(dimension: int = 3, compile: bool = True):
             compiled[key] = numba.njit(**opts)(fn) if compile else fn
         return compiled[key]
 
-    for plain in KERNEL_MODULES:
+    for plain in modules:
         source = importlib.import_module(plain)
         name = plain + DIMENSION_SUFFIX[dimension] + ("_numba" if compile else "")
         spec = importlib.util.spec_from_file_location(name, source.__file__)
@@ -139,6 +143,23 @@ def kernel(engine: str, dimension: int = 3):
             if engine == "numba":
                 _drop_stale_cache()
             _loaded[key] = _kernel_modules(dimension, compile=engine == "numba")[KERNEL_MODULES[-1]]
+    return _loaded[key]
+
+
+def sonine_kernel(engine: str, dimension: int):
+    """The Sonine-order engine (:mod:`granvisc._sonine_kernel`) for ``engine`` in {"python", "numba"} and ``dimension``."""
+    key = ("sonine", engine, dimension)
+    if key not in _loaded:
+        if engine not in ("python", "numba"):
+            raise ValueError(f"engine must be 'auto', 'python' or 'numba'; got {engine!r}")
+        if dimension not in DIMENSION_SUFFIX:
+            raise ValueError(f"dimension must be one of {sorted(DIMENSION_SUFFIX)}; got {dimension!r}")
+        if engine == "python" and dimension == 3:
+            _loaded[key] = importlib.import_module(SONINE_MODULES[-1])
+        else:
+            if engine == "numba":
+                _drop_stale_cache()
+            _loaded[key] = _kernel_modules(dimension, engine == "numba", SONINE_MODULES)[SONINE_MODULES[-1]]
     return _loaded[key]
 
 

@@ -10,12 +10,14 @@ collision moments of ``granvisc/_generated/sonine_enskog.py`` (derived in
 from __future__ import annotations
 
 import importlib
-import inspect
 import types
 from dataclasses import dataclass, field
 
 import numpy as np
 
+import os
+
+from . import _engine
 from . import status as _st
 from ._generated import sonine_enskog as _E
 from .mixture import Mixture, unit_ball_volume
@@ -26,31 +28,44 @@ KMAX = _E.KMAX
 #: largest K of the products-kept variant (homogeneous_state_sonine(..., linear=False))
 QMAX = _E.QMAX
 
+# ------------------------------------------------------------------ iteration limits and tolerances
+#: Newton iterations in ln(T_i/T_s) of the K >= 3 state: it starts at the K = 2 root, a_3..a_K move
+#: ln(T_i/T_s) by ~1e-2, and from there Newton converges in 4-8 steps (quadratically); 50 leaves room
+#: for the damped start of strongly dissipative points without looping long where there is no root.
+KSTATE_MAXITER = 50
+#: forward-difference step of the Jacobian in ln(T_i/T_s): ~sqrt(eps) = 1.5e-8 balances truncation
+#: (~h) and rounding (~eps/h) of a one-sided difference; 1e-7 (the Jacobian only steers Newton, its
+#: ~1e-8 relative error slows nothing measurable)
+KSTATE_FD_STEP = 1e-7
+#: largest Newton step in ln(T_i/T_s) (a factor e^0.5 = 1.65 in a temperature ratio): keeps the
+#: iteration inside the physical branch where the first steps overshoot
+KSTATE_MAX_STEP = 0.5
+#: converged when the last step is below this in ln(T_i/T_s): ~500 eps, what rounding of the
+#: finite-difference Newton step leaves at the root
+KSTATE_STEP_TOL = 1e-13
+#: ... and the cooling-rate mismatch max|zeta_i - zeta_s| below this fraction of the frequency scale
+#: sqrt(sum w / min m): far above rounding (~1e-15 of it), far below any physical difference
+KSTATE_RESIDUAL_TOL = 1e-9
+#: Newton iterations of the products-kept variant (quadratic in a at fixed gamma, started at the
+#: linear solution): exact central differences make it converge in 3-5; 30 is a generous cap
+QUAD_MAXITER = 30
+#: central-difference step in a_{i,m} of that Jacobian: the residual is quadratic in a, so central
+#: differences are exact up to rounding (~eps |R| / h); 1e-4 keeps that below 1e-12 for |a| <= 1
+QUAD_FD_STEP = 1e-4
+#: that Newton stops when every step is below QUAD_STEP_ATOL + QUAD_STEP_RTOL |a|: a few hundred eps
+#: relative (what the rounding of the quadratic residual leaves), and an absolute floor for a ~ 0
+QUAD_STEP_RTOL = 1e-13
+QUAD_STEP_ATOL = 1e-15
+
 #: module suffix of the generated code of each dimension (``sonine.py`` / ``sonine_d2.py``, ...)
 _SUFFIX = {3: "", 2: "_d2"}
 _GEN = {}
 
 
-def _vectorized(P, name):
-    """The scalar generated module ``P`` (``from math import pi, sqrt``) executed with NumPy's sqrt.
-
-    The same generated expressions, vectorized over points, with the same operations in the same
-    order (so the same numbers, to rounding of the ufunc vs. libm sqrt).
-    """
-    src = inspect.getsource(P)
-    head = "from math import pi, sqrt"
-    if src.count(head) != 1:  # pragma: no cover - the generated header changed
-        raise RuntimeError(f"{P.__name__}: unexpected imports; cannot vectorize it")
-    mod = types.ModuleType(name)
-    exec(compile(src.replace(head, "from numpy import pi, sqrt"), P.__file__, "exec"), mod.__dict__)
-    return mod
-
-
 def _generated(dim: int):
     """The generated modules of dimension ``dim`` (3: spheres, 2: disks), as a namespace.
 
-    Attributes ``S`` (sonine[_d2]), ``E`` (sonine_enskog[_d2]), ``P`` (pairs[_d2]), ``PV`` (``P``
-    vectorized over points, :func:`_vectorized`) and ``dim``.  The d = 2 modules have the same
+    Attributes ``S`` (sonine[_d2]), ``E`` (sonine_enskog[_d2]), ``P`` (pairs[_d2]) and ``dim``.  The d = 2 modules have the same
     function names, argument lists and OUTPUTS as the d = 3 ones (only sigma^2 -> sigma^(d-1),
     sigma^3 -> sigma^d in the prefactors left out), so every caller indexes them the same way.
     """
@@ -64,8 +79,7 @@ def _generated(dim: int):
         P = importlib.import_module("granvisc._generated.pairs" + suf)
         if (S.NMAX, E.KMAX, E.QMAX) != (_E.NMAX, KMAX, QMAX):  # pragma: no cover - regenerated inconsistently
             raise RuntimeError(f"generated code of dimension {dim}: NMAX, KMAX, QMAX differ from d = 3's")
-        _GEN[dim] = types.SimpleNamespace(dim=dim, S=S, E=E, P=P,
-                                          PV=_vectorized(P, "granvisc._generated._pairs" + suf + "_numpy"))
+        _GEN[dim] = types.SimpleNamespace(dim=dim, S=S, E=E, P=P)
     return _GEN[dim]
 
 
@@ -161,18 +175,19 @@ def _moments(b_i, b_j, mu_ji, alpha, K, E=_E):
 
 
 def _safe_solve(A, r):
-    """Stacked solves A x = r; NaN where a matrix is not finite or singular (instead of LinAlgError)."""
+    """Stacked solves A x = r, shape (P, k, k) and (P, k): the one linear solver of the Sonine-order code
+    (:func:`granvisc._sonine_kernel.solve_linear`, plain Python or compiled by the number of points as
+    ``engine="auto"``); NaN where a matrix is not finite or singular by its rule (never raised)."""
+    A = np.ascontiguousarray(A, dtype=float)
+    r = np.ascontiguousarray(r, dtype=float)
     x = np.full(r.shape, np.nan)
-    fine = np.all(np.isfinite(A), axis=(-2, -1)) & np.all(np.isfinite(r), axis=-1)
-    if np.any(fine):
-        try:
-            x[fine] = np.linalg.solve(A[fine], r[fine][..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            for p in np.flatnonzero(fine):
-                try:
-                    x[p] = np.linalg.solve(A[p], r[p])
-                except np.linalg.LinAlgError:
-                    pass
+    P = r.shape[0]
+    if P == 0 or r.shape[-1] == 0:
+        return x
+    eng = _engine.choose("auto", P, 2)
+    nchunks = max(1, min(P, 8 * (os.cpu_count() or 1))) if eng == "numba" else 1
+    with np.errstate(all="ignore"):  # the plain-Python engine: IEEE results, as compiled (error_model numpy)
+        _engine.sonine_kernel(eng, 3).solve_stack(A, r, x, nchunks)  # (no dimension-dependent part)
     return x
 
 
@@ -248,8 +263,8 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
                       for k in range(2, K + 1)], axis=-1)
         return R.reshape(P, s * nk), z
 
-    h = 1e-4
-    for _ in range(30):
+    h = QUAD_FD_STEP
+    for _ in range(QUAD_MAXITER):
         R, _ = residual(a)
         J = np.empty((P, s * nk, s * nk))
         for c in range(s * nk):
@@ -258,25 +273,28 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
             J[:, :, c] = (residual(a + d.reshape(s, nk))[0] - residual(a - d.reshape(s, nk))[0]) / (2 * h)
         step = _safe_solve(J, -R).reshape(P, s, nk)
         a = a + step
-        if np.all(~np.isfinite(step) | (np.abs(step) <= 1e-15 + 1e-13 * np.abs(a))):
+        if np.all(~np.isfinite(step) | (np.abs(step) <= QUAD_STEP_ATOL + QUAD_STEP_RTOL * np.abs(a))):
             break
     _, zeta = residual(a)
     return gamma, a, zeta
 
 
-def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True, dim=3):
-    """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <= 0.5).
+def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=None, linear=True, dim=3):
+    """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <=
+    :data:`KSTATE_MAX_STEP`), at most ``maxiter`` (default :data:`KSTATE_MAXITER`) iterations.
 
-    Returns (logt, converged); converged: the last step below 1e-13 and the residual below 1e-9 of the
-    frequency scale sqrt(sum w / min m).  One species: nothing to solve.
+    Returns (logt, converged); converged: the last step below :data:`KSTATE_STEP_TOL` and the residual
+    below :data:`KSTATE_RESIDUAL_TOL` of the frequency scale sqrt(sum w / min m).  One species: nothing
+    to solve.
     """
+    maxiter = KSTATE_MAXITER if maxiter is None else maxiter
     P, s = m.shape
     logt = np.array(logt, dtype=float, copy=True)
     if s == 1:
         return logt, np.ones(P, dtype=bool)
     nu = np.sqrt(np.sum(w, axis=(1, 2)) / np.min(m, axis=1))
     converged = np.zeros(P, dtype=bool)
-    h = 1e-7
+    h = KSTATE_FD_STEP
     for _ in range(maxiter):
         _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
         F = z[:, :-1] - z[:, -1:]
@@ -288,17 +306,17 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True, dim=3):
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
         step = _safe_solve(J, -F)
         fine = np.all(np.isfinite(step), axis=1)
-        step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
+        step = np.where(np.isfinite(step), np.clip(step, -KSTATE_MAX_STEP, KSTATE_MAX_STEP), 0.0)
         logt[:, :-1] += np.where(converged[:, None], 0.0, step)
-        converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
+        converged |= fine & (np.max(np.abs(step), axis=1) < KSTATE_STEP_TOL)
         if np.all(converged | ~ok):
             break
     _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
-    return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu)
+    return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= KSTATE_RESIDUAL_TOL * nu)
 
 
 def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
-                             maxiter: int = 50, linear: bool = True) -> SonineState:
+                             maxiter: int = KSTATE_MAXITER, linear: bool = True) -> SonineState:
     """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K}.
 
     K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants

@@ -57,9 +57,12 @@ import numpy as np
 
 from . import status as _st
 from .defaults import CUMULANTS, SONINE, THERMOSTAT
-from ._generated import pairs as _P
+import os
+from dataclasses import dataclass
+
+from . import _engine
+from . import _sonine_kernel as SK
 from ._generated import sonine as _S
-from ._sonine_numba import _solve_orders_numba
 from ._sonine_state import (KMAX, SonineState, _collision_weight, _density, _dimension, _flat, _generated, _nu_ref,
                             _order_of, _state_for, homogeneous_state_sonine)
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
@@ -75,202 +78,85 @@ NMAX = _S.NMAX
 # (KMAX, QMAX: granvisc._sonine_state, the homogeneous state with a_2..a_K; re-exported here)
 
 
-def _pair_blocks(b_i, b_j, mu_ji, mu_ij, alpha, n, S=_S):
-    """(T1, T2), each of shape (P, n, n), from the generated pair cores (``S``: sonine[_d2])."""
-    t = np.array(np.broadcast_arrays(*S.tau_pair(b_i, b_j, mu_ji, mu_ij, alpha)), dtype=float)
-    N = NMAX
-    T1 = np.moveaxis(t[: N * N].reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
-    T2 = np.moveaxis(t[N * N:].reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
-    return T1, T2
+# ------------------------------------------------------------------ the order-N solve (granvisc._sonine_kernel)
+@dataclass(frozen=True)
+class OrderInputs:
+    """The per-point inputs of the order-N engine, by name (the layouts of :mod:`granvisc._sonine_kernel`).
 
-
-def _self_block(b, alpha, n, S=_S):
-    t = np.array(np.broadcast_arrays(*S.tau_self(b, alpha)), dtype=float)
-    N = NMAX
-    return np.moveaxis(t.reshape((N, N) + t.shape[1:]), (0, 1), (-2, -1))[..., :n, :n]
-
-
-def _c_terms(fn, b_i, b_j, mu_ji, alpha, PV):
-    """(value, c_i, c_j) of a first-Sonine pair term, shape (3, P): ``fn``'s namesake in ``PV``, the pairs
-    module of the mixture's dimension vectorized over points (``_sonine_state._generated(dim).PV``)."""
-    b_j, mu_ji = np.broadcast_to(b_j, b_i.shape), np.broadcast_to(mu_ji, b_i.shape)
-    f = getattr(PV, fn.__name__)
-    return np.array(np.broadcast_arrays(*f(b_i, b_j, mu_ji, alpha)), dtype=float)
-
-
-def sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, n, cumulants=True, dens=None, dim=3):
-    """The sN x sN matrix and right-hand side of the order-n system, per unit number density.
-
-    Parameters
-    ----------
-    m, x, d : (P, s) masses, mole fractions, diameters; chi, alpha : (P, s, s);
-    gamma, c : (P, s) temperature ratios and cumulants c_i = 2 a_{i,2}; zeta : (P,) the common
-    cooling rate zeta^(0)/n at T = 1; kappa : (P,) xi/zeta; n : Sonine order (1..NMAX);
-    dens : (P,) number density n (T = 1 units; None or 0: dilute, no shift term);
-    dim : the dimension d (3: spheres, 2: disks): its generated cores, :math:`\\sigma_{ij}^{d-1}` in the
-    collision frequencies, :math:`\\sigma_{ij}^d` in the shift term, and
-    :math:`D_{pq} = (\\tfrac{d+1}2\\zeta^{(0)} - \\tfrac12\\xi^{(0)})N_p\\delta_{pq} + \\ldots` (from
-    :math:`T\\partial_Tf^{(1)} = -\\tfrac{d+1}2f^{(1)} - \\tfrac12V\\cdot\\partial_Vf^{(1)}`; 3-d: 2 zeta).
-
-    Returns
-    -------
-    (M, rhs) with M of shape (P, s n, s n) (index i*n + p) and rhs (P, s n).
-    """
-    P, s = m.shape
-    G = _generated(dim)
-    sig = 0.5 * (d[:, :, None] + d[:, None, :])
-    w = _collision_weight(x, sig, chi, dim)  # n_j sigma_ij^(d-1) chi_ij per n
-    b = m / (2.0 * gamma)
-    M = np.zeros((P, s, n, s, n))
-    norms = np.array(G.S.norms(), dtype=float)[:n]
-    dil = np.array(G.S.dilation(), dtype=float).reshape(NMAX, NMAX)[:n, :n]
-    for i in range(s):
-        for j in range(s):
-            a = alpha[:, i, j]
-            if i == j:
-                T = _self_block(b[:, i], a, n, G.S)
-                M[:, i, :, i, :] += w[:, i, i, None, None] * T
-                if cumulants:  # the c_i terms of (C7) in the leading block, as in (46)
-                    f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, i], 0.5, a, G.PV)
-                    f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, i], 0.5, a, G.PV)
-                    M[:, i, 0, i, 0] += w[:, i, i] * (f1[1] + f1[2] + f2[1] + f2[2]) * c[:, i]
-                continue
-            mu_ji = m[:, j] / (m[:, i] + m[:, j])
-            mu_ij = m[:, i] / (m[:, i] + m[:, j])
-            T1, T2 = _pair_blocks(b[:, i], b[:, j], mu_ji, mu_ij, a, n, G.S)
-            M[:, i, :, i, :] += w[:, i, j, None, None] * T1
-            M[:, i, :, j, :] += w[:, i, j, None, None] * T2
-            if cumulants:  # (C7)-(C8): c_j in the first slot, c_i in the second
-                f1 = _c_terms(_P.tau_first_slot_pair, b[:, i], b[:, j], mu_ji, a, G.PV)
-                f2 = _c_terms(_P.tau_second_slot_pair, b[:, i], b[:, j], mu_ji, a, G.PV)
-                M[:, i, 0, i, 0] += w[:, i, j] * f1[2] * c[:, j]
-                M[:, i, 0, j, 0] += w[:, i, j] * f2[1] * c[:, i]
-        # non-collisional terms D: time derivative through T, and the thermostat
-        xi = kappa * zeta
-        tz = 2.0 * zeta if dim == 3 else (dim + 1) / 2.0 * zeta  # -T d_T f^(1) on f^(1): (d+1)/2
-        M[:, i, :, i, :] += ((tz - 0.5 * xi)[:, None, None] * np.diag(norms)
-                             + 0.5 * zeta[:, None, None] * dil)
-    rhs = np.zeros((P, s, n))
-    rhs[:, :, 0] = 1.0 / gamma
-    if dens is not None and np.any(dens > 0):
-        # (B7) projected on V_xV_yS_p: - sum_j Lambda~^p_ij, T_i Lambda~^p_ij = n_j sigma^d chi lambda_p
-        for i in range(s):
-            for j in range(s):
-                mu_ji = m[:, j] / (m[:, i] + m[:, j])
-                lam = np.array(np.broadcast_arrays(*G.E.lambda_sonine(b[:, i], b[:, j], mu_ji, alpha[:, i, j])),
-                               dtype=float)[:n].T  # (P, n)
-                rhs[:, i, :] -= (dens * x[:, j] * sig[:, i, j] ** dim * chi[:, i, j] / gamma[:, i])[:, None] * lam
-    return M.reshape(P, s * n, s * n), rhs.reshape(P, s * n)
-
-
-# ------------------------------------------------------------------ the order-N solve, dense
-#: points per block of the order-N solve (bounds the memory: ~1.2 kB per binary point at N = 6)
-BLOCK = 16384
-
-
-def _transfer_terms(m, x, d, chi, alpha, gamma, c, dens, dim=3):
-    """The N-independent parts of (50) and (36), vectorized over points.
-
-    Returns (kco, bulk, p_star): :math:`\\eta^c = n\\sum_i kco_i\\eta^k_i + n^2\\,bulk\\,\\nu_{ref}` with
-    :math:`kco_i = \\sum_j\\chi_{ij}\\sigma_{ij}^3(1+\\alpha_{ij})[x_jk_i + \\ldots]` over all ordered pairs
-    (``collisional_viscosity_pair``'s docstring); only X_{i,0} enters at any order.  Zero where n = 0.
-    ``dim``: the dimension d (sigma_ij^d, and its generated pairs module).
-    """
-    P, s = m.shape
-    PV = _generated(dim).PV
-    b = m / (2.0 * gamma)
-    sig = 0.5 * (d[:, :, None] + d[:, None, :])
-    kco = np.zeros((P, s))
-    bulk = np.zeros(P)
-    p_c = np.zeros(P)
-    dense = dens > 0
-    for i in range(s):
-        for j in range(s):
-            mu_ji = m[:, j] / (m[:, i] + m[:, j])
-            a = alpha[:, i, j]
-            ki, kj, k0, kci, kcj = np.broadcast_arrays(*PV.collisional_viscosity_pair(b[:, i], b[:, j], mu_ji, a))
-            pre = chi[:, i, j] * sig[:, i, j] ** dim * (1.0 + a)
-            kco[:, i] += pre * x[:, j] * ki
-            kco[:, j] += pre * x[:, i] * kj
-            bulk += pre * m[:, i] * mu_ji * sig[:, i, j] * x[:, i] * x[:, j] * (k0 + kci * c[:, i] + kcj * c[:, j])
-            pp = np.broadcast_to(PV.pressure_pair(b[:, i], b[:, j], mu_ji, a), (P,))
-            p_c += dens * pre * m[:, i] * mu_ji * x[:, i] * x[:, j] * pp
-    kco = np.where(dense[:, None], kco, 0.0)
-    bulk = np.where(dense, bulk, 0.0)
-    return kco, bulk, 1.0 + np.where(dense, p_c, 0.0)
-
-
-def _transfer(m, x, d, chi, alpha, gamma, c, dens, etai, nu_ref, dim=3):
-    """(eta_c*, p*) of (50), (36) at every point, for the species' kinetic viscosities ``etai``."""
-    kco, bulk, p_star = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens, dim)
-    return dens * np.sum(kco * etai, axis=1) + dens**2 * bulk * nu_ref, p_star
-
-
-class _System:
-    """The order-NMAX system of a block of points, assembled once; any order n <= nmax is its leading block.
-
-    The pair cores tau^pq do not depend on the order, so the order-n matrix (p, q < n) is the
-    top-left n x n corner of every (i, j) block of the order-nmax one, and the right-hand side
-    its first n rows: ``sonine="auto"`` assembles once and solves order after order.
+    ``point`` (P, NPOINT): zeta^(0)/n at T = 1, kappa = xi/zeta, nu_ref (61) and the number density at
+    the columns ZETA_, KAPPA_, NU_REF_, DENS_; ``species`` (P, NSPECIES, s): masses, fractions,
+    gamma_i, c_i, b_i = m_i/(2 gamma_i) at the rows MASS_ ... B_; ``pairs`` (P, NPAIRS, s, s):
+    sigma_ij, chi_ij, alpha_ij and n_j sigma_ij^(d-1) chi_ij per n at SIGMA_ ... WEIGHT_; ``ok``: a
+    finite homogeneous state (the other points are not solved); ``dim``: the mixture's dimension.
     """
 
-    def __init__(self, m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, nmax, cumulants, level, dim=3):
-        P, s = m.shape
-        self.s, self.nmax, self.x, self.gamma, self.nu_ref, self.dens = s, nmax, x, gamma, nu_ref, dens
-        M, r = sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, kappa, nmax, cumulants, dens, dim)
-        self.M = M.reshape(P, s, nmax, s, nmax)
-        self.r = r.reshape(P, s, nmax)
-        self.transfer = _transfer_terms(m, x, d, chi, alpha, gamma, c, dens, dim) if level >= 2 else None
-
-    def solve(self, n, rows=None):
-        """(eta_k_i (R, s), eta_c (R,) or None, singular (R,)) at order n for the points ``rows`` (default all)."""
-        s = self.s
-        sel = slice(None) if rows is None else rows
-        A = self.M[sel][:, :, :n, :, :n].reshape(-1, s * n, s * n)
-        b = self.r[sel][:, :, :n].reshape(-1, s * n)
-        R = A.shape[0]
-        # rows equilibrated (species with very different collision frequencies); a non-finite or
-        # singular system is flagged (NaN), never raised
-        fin = np.all(np.isfinite(A), axis=(1, 2)) & np.all(np.isfinite(b), axis=1)
-        scale = np.max(np.abs(A), axis=2, keepdims=True)
-        scale[~(scale > 0) | ~fin[:, None, None]] = 1.0
-        A, b = A / scale, b / scale[..., 0]
-        A[~fin], b[~fin] = np.eye(s * n), 0.0
-        X = np.full((R, s * n), np.nan)
-        try:
-            X[:] = np.linalg.solve(A, b[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            for p in range(R):
-                try:
-                    X[p] = np.linalg.solve(A[p], b[p])
-                except np.linalg.LinAlgError:
-                    pass
-        X0 = X.reshape(R, s, n)[:, :, 0]
-        sing = ~fin | ~np.all(np.isfinite(X), axis=1)
-        x, g, nu = self.x[sel], self.gamma[sel], self.nu_ref[sel]
-        e = x * g**2 * X0 * nu[:, None]
-        e[sing] = np.nan
-        ec = None
-        if self.transfer is not None:
-            kco, bulk, _ = self.transfer
-            dens = self.dens[sel]
-            ec = dens * np.sum(kco[sel] * e, axis=1) + dens**2 * bulk[sel] * nu
-        return e, ec, sing
+    point: np.ndarray
+    species: np.ndarray
+    pairs: np.ndarray
+    ok: np.ndarray
+    dim: int
 
 
-def _inputs(mixture, thermostat, K, st):
-    """The solver's arrays at every point, and ``dim`` (the mixture's dimension), last."""
+def _inputs(mixture, thermostat, K, st) -> OrderInputs:
+    """The engine's inputs at every point of ``mixture`` with the homogeneous state ``st`` of order K."""
     dim = _dimension(mixture)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     gamma = np.reshape(st.gamma, (P, s)).astype(float)
     c = np.reshape(st.c, (P, s)).astype(float) if K >= 2 else np.zeros((P, s))
     nu_ref = _nu_ref(m, d, mixture.reference, dim)
-    zeta = np.reshape(st.zeta, (P,)) * nu_ref  # zeta^(0)/n at T = 1
-    kappa = np.full(P, THERMOSTATS[thermostat])
-    dens = _density(x, d, phi, dim)
-    ok = np.all(np.isfinite(gamma), axis=1) & np.isfinite(zeta)
-    return m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok, dim
+    point = np.empty((P, SK.NPOINT))
+    point[:, SK.ZETA_] = np.reshape(st.zeta, (P,)) * nu_ref  # zeta^(0)/n at T = 1
+    point[:, SK.KAPPA_] = THERMOSTATS[thermostat]
+    point[:, SK.NU_REF_] = nu_ref
+    point[:, SK.DENS_] = _density(x, d, phi, dim)
+    species = np.empty((P, SK.NSPECIES, s))
+    species[:, SK.MASS_], species[:, SK.FRACTION_], species[:, SK.GAMMA_], species[:, SK.CUMULANT_] = m, x, gamma, c
+    species[:, SK.B_] = m / (2.0 * gamma)
+    pairs = np.empty((P, SK.NPAIRS, s, s))
+    sig = 0.5 * (d[:, :, None] + d[:, None, :])
+    pairs[:, SK.SIGMA_], pairs[:, SK.CHI_], pairs[:, SK.ALPHA_] = sig, chi, alpha
+    pairs[:, SK.WEIGHT_] = _collision_weight(x, sig, chi, dim)
+    ok = np.all(np.isfinite(gamma), axis=1) & np.isfinite(point[:, SK.ZETA_])
+    return OrderInputs(point=point, species=species, pairs=pairs, ok=ok, dim=dim)
+
+
+def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="python"):
+    """Order ``sonine`` (int) or the adaptive order (``"auto"``, tolerance ``rtol``) at every point.
+
+    Returns a dict of (P, ...) arrays: ``eta_k``, ``etai``, ``eta_c`` (NaN at level 1), ``pressure``,
+    ``singular``, ``order`` (the order used), ``error`` (the truncation estimate of
+    :func:`granvisc._sonine_kernel.solve_orders_point`; NaN at order 1 or where not finite) and
+    ``unconverged`` (auto: not :func:`~granvisc._sonine_kernel.converged` up to NMAX).  The
+    convergence is judged on eta* (level 2) or eta_k* (level 1).  ``engine``: "python" (the kernel
+    source as imported) or "numba" (the same source compiled, parallel over points).
+    """
+    inp = _inputs(mixture, thermostat, K, st)
+    P, s = inp.species.shape[0], inp.species.shape[2]
+    auto = sonine == "auto"
+    n_hi = NMAX if auto else int(sonine)
+    n_lo = 1 if auto else max(1, n_hi - 1)
+    idx = np.flatnonzero(inp.ok)
+    row = np.full((P, SK.NOUT), np.nan)
+    row[:, SK.ORDER_] = 1 if auto else n_hi
+    etai = np.full((P, s), np.nan)
+    status = np.zeros(P, dtype=np.int64)
+    if idx.size:
+        kern = _engine.sonine_kernel(engine, inp.dim)
+        C = np.ascontiguousarray
+        r_out, e_out, s_out = np.full((idx.size, SK.NOUT), np.nan), np.full((idx.size, s), np.nan), np.zeros(
+            idx.size, dtype=np.int64)
+        nchunks = max(1, min(idx.size, 8 * (os.cpu_count() or 1))) if engine == "numba" else 1
+        with np.errstate(all="ignore"):  # the plain-Python engine: IEEE results as compiled (error_model numpy)
+            kern.solve_orders_many(C(inp.point[idx]), C(inp.species[idx]), C(inp.pairs[idx]), bool(K >= 2),
+                                   int(level), n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0), r_out,
+                                   e_out, s_out, nchunks)
+        row[idx], etai[idx], status[idx] = r_out, e_out, s_out
+    error = row[:, SK.ERROR_]
+    error[~np.isfinite(error)] = np.nan
+    return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=row[:, SK.ETA_C_], pressure=row[:, SK.PRESSURE_],
+                singular=(status & _st.SINGULAR) != 0, order=row[:, SK.ORDER_].astype(np.int64), error=error,
+                unconverged=(status & _st.SONINE_UNCONVERGED) != 0)
 
 
 def _solve(mixture, n, thermostat, K, st):
@@ -280,90 +166,19 @@ def _solve(mixture, n, thermostat, K, st):
                 singular=out["singular"])
 
 
-def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="python"):
-    """Order ``sonine`` (int) or the adaptive order (``"auto"``, tolerance ``rtol``) at every point.
+def order_n_system(inp: OrderInputs, p: int, n: int):
+    """The order-n matrix (s n, s n) (index i*n + q) and right-hand side (s n,) at point ``p`` (plain Python).
 
-    Returns a dict of (P, ...) arrays: ``eta_k``, ``etai``, ``eta_c`` (NaN at level 1), ``pressure``,
-    ``singular``, ``order`` (the order used), ``error`` (relative change from the order before, NaN
-    at order 1 or where not finite) and ``unconverged`` (auto: no change below ``rtol`` up to NMAX).
-    The convergence is judged on eta* (level 2) or eta_k* (level 1).  In auto, a point is solved
-    again at the next order only while it has not converged.  ``engine``: "python" (NumPy, stacked
-    solves) or "numba" (compiled, per point: :mod:`granvisc._sonine_numba`).
+    The assembly of the engine (:mod:`granvisc._sonine_kernel`) before the solve, for the tests.
     """
-    m, x, d, chi, alpha, gamma, c, zeta, kappa, dens, nu_ref, ok, dim = _inputs(mixture, thermostat, K, st)
-    P, s = m.shape
-    if engine == "numba":
-        idx = np.flatnonzero(ok)
-        etai = np.full((P, s), np.nan)
-        eta_c = np.full(P, np.nan)
-        p_star = np.full(P, np.nan)
-        singular = np.zeros(P, dtype=bool)
-        order = np.full(P, 1 if sonine == "auto" else int(sonine), dtype=np.int64)
-        error = np.full(P, np.nan)
-        unconverged = np.zeros(P, dtype=bool)
-        if idx.size:
-            out = _solve_orders_numba(m[idx], x[idx], d[idx], chi[idx], alpha[idx], gamma[idx], c[idx], zeta[idx],
-                                      kappa[idx], dens[idx], nu_ref[idx], sonine, rtol, K >= 2, level, dim)
-            for arr, v in zip((etai, eta_c, p_star, singular, order, error, unconverged), out):
-                arr[idx] = v
-        error[~np.isfinite(error)] = np.nan
-        return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=eta_c, pressure=p_star, singular=singular,
-                    order=order, error=error, unconverged=unconverged)
-    auto = sonine == "auto"
-    nmax = NMAX if auto else int(sonine)
-    etai = np.full((P, s), np.nan)
-    eta_c = np.full(P, np.nan)
-    p_star = np.full(P, np.nan)
-    singular = np.zeros(P, dtype=bool)
-    order = np.full(P, nmax if not auto else 1, dtype=np.int64)
-    error = np.full(P, np.nan)
-    unconverged = np.zeros(P, dtype=bool)
-    idx = np.flatnonzero(ok)
-    for lo in range(0, idx.size, BLOCK):
-        blk = idx[lo:lo + BLOCK]
-        sysm = _System(m[blk], x[blk], d[blk], chi[blk], alpha[blk], gamma[blk], c[blk], zeta[blk], kappa[blk],
-                       dens[blk], nu_ref[blk], nmax, K >= 2, level, dim)
-        if sysm.transfer is not None:
-            p_star[blk] = sysm.transfer[2]
-
-        def value(e, ec):
-            return np.sum(e, axis=1) + (ec if ec is not None else 0.0)
-
-        if not auto:
-            e, ec, sing = sysm.solve(nmax)
-            etai[blk], singular[blk] = e, sing
-            if ec is not None:
-                eta_c[blk] = ec
-            if nmax >= 2:
-                e1, ec1, _ = sysm.solve(nmax - 1)
-                v, v1 = value(e, ec), value(e1, ec1)
-                error[blk] = np.abs(v - v1) / np.abs(v)
-            continue
-        e, ec, sing = sysm.solve(1)
-        etai[blk], singular[blk] = e, sing
-        if ec is not None:
-            eta_c[blk] = ec
-        prev = value(e, ec)
-        active = np.isfinite(prev)
-        for n in range(2, NMAX + 1):
-            rows = np.flatnonzero(active)
-            if rows.size == 0:
-                break
-            e, ec, sing = sysm.solve(n, rows)
-            v = value(e, ec)
-            where = blk[rows]
-            etai[where], singular[where], order[where] = e, singular[where] | sing, n
-            if ec is not None:
-                eta_c[where] = ec
-            with np.errstate(invalid="ignore", divide="ignore"):
-                err = np.abs(v - prev[rows]) / np.abs(v)
-            error[where] = err
-            prev[rows] = v
-            active[rows[(err <= rtol) | ~np.isfinite(v)]] = False
-        unconverged[blk[active]] = True
-    error[~np.isfinite(error)] = np.nan
-    return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=eta_c, pressure=p_star, singular=singular, order=order,
-                error=error, unconverged=unconverged)
+    kern = _engine.sonine_kernel("python", inp.dim)
+    s = inp.species.shape[2]
+    spc, prs, pt = inp.species[p], inp.pairs[p], inp.point[p]
+    M, rhs, c00 = np.empty((s, NMAX, s, NMAX)), np.empty((s, NMAX)), np.empty((s, s))
+    kern.leading_block_cumulants(spc, prs, s, c00)
+    kern.right_hand_side(spc, prs, pt, s, rhs)
+    kern.collision_matrix(spc, prs, pt, s, c00, M)
+    return M[:, :n, :, :n].reshape(s * n, s * n), rhs[:, :n].reshape(s * n)
 
 
 def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str = THERMOSTAT, cumulants=CUMULANTS,
@@ -444,8 +259,6 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
         raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
     st = _state_for(mixture, K, state, engine=engine, on_failure=on_failure)
     status = np.array(np.reshape(st.status, (mixture.size,)), copy=True)
-    from . import _engine
-
     eng = _engine.choose(engine, mixture.size, mixture.s)
     out = _solve_orders(mixture, thermostat, K, st, sonine, rtol, level, engine=eng)
     status = np.where(out["unconverged"], status | _st.SONINE_UNCONVERGED, status)

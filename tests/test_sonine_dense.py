@@ -489,8 +489,9 @@ def test_dense_order_n_system_against_50_digits(n):
     st = gv.homogeneous_state(mix)
     gamma, c = st.gamma.reshape(1, 2), st.c.reshape(1, 2)
     zeta = np.reshape(st.zeta, (1,)) * GS._nu_ref(m, d, mix.reference)
-    dens = GS._density(x, d, phi)
-    Mf, rf = GS.sonine_matrix(m, x, d, chi, alpha, gamma, c, zeta, np.ones(1), n, True, dens)
+    dens = GS._density(x, d, phi, 3)
+    Mf, rf = GS.order_n_system(GS._inputs(mix, "driven", 2, st), 0, n)  # the engine's own assembly
+    Mf, rf = Mf[None], rf[None]
     Xf = np.linalg.solve(Mf[0], rf[0])
     Mq, rq = _mp_system(m[0], x[0], d[0], chi[0], alpha[0], gamma[0], c[0], zeta[0], 1.0, n, dens[0])
     Xq = mpmath.lu_solve(Mq, rq)
