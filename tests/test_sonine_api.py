@@ -92,17 +92,20 @@ def test_fixed_order_truncation_error_is_the_change_from_the_order_before():
 
 # ------------------------------------------------------------------ auto
 @pytest.mark.parametrize("rtol", [1e-3, 1e-4, 1e-5])
-def test_auto_picks_the_smallest_converged_order(rtol):
+def test_auto_stops_at_the_first_of_two_successive_changes_within_rtol(rtol):
+    """The stop of sonine="auto": the smallest order n >= 3 whose changes from n - 1 and from n - 2 to n - 1
+    are both within rtol; the stated error is the larger of the two (granvisc._sonine_kernel.converged)."""
     mix = _batch()
     seq = np.array([gv.shear_viscosity(mix, sonine=n).eta for n in range(1, GS.NMAX + 1)])
     r = gv.shear_viscosity(mix, sonine="auto", rtol=rtol)
     for p in range(mix.size):
         change = np.abs(np.diff(seq[:, p])) / np.abs(seq[1:, p])  # change[n - 2]: order n against n - 1
-        conv = np.flatnonzero(change <= rtol)
-        want = int(conv[0]) + 2 if conv.size else GS.NMAX
+        two = np.maximum(change[1:], change[:-1])  # two[n - 3]: the last two changes at order n
+        conv = np.flatnonzero(two <= rtol)
+        want = int(conv[0]) + 3 if conv.size else GS.NMAX
         assert int(r.sonine[p]) == want
         assert r.eta[p] == pytest.approx(seq[want - 1, p], rel=1e-13)  # the same order-N solve, other batch
-        assert r.truncation_error[p] == pytest.approx(change[want - 2], rel=1e-8)
+        assert r.truncation_error[p] == pytest.approx(two[want - 3], rel=1e-8)  # a difference: ~1e-16/1e-8
         assert bool(r.status[p] & gst.SONINE_UNCONVERGED) == (conv.size == 0)
         if conv.size:
             assert r.truncation_error[p] <= rtol
