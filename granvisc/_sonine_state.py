@@ -10,19 +10,20 @@ collision moments of ``granvisc/_generated/sonine_enskog.py`` (derived in
 from __future__ import annotations
 
 import importlib
+import os
 import types
-from dataclasses import dataclass, field
 
 import numpy as np
 
-import os
-
 from . import _engine
 from . import status as _st
+from ._first_sonine import LEVEL, kernel_result
 from ._generated import sonine_enskog as _E
-from .mixture import Mixture, unit_ball_volume
-from .request import make_request, parse_cumulants
-from .viscosity import Result, _check_state_mixture, homogeneous_state
+from .dimensions import dimension_facts
+from .mixture import Mixture
+from .request import Request, check_state_mixture, make_request, parse_cumulants
+from .result import Result
+from .states import SonineState
 
 #: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
 KMAX = _E.KMAX
@@ -58,8 +59,6 @@ QUAD_FD_STEP = 1e-4
 QUAD_STEP_RTOL = 1e-13
 QUAD_STEP_ATOL = 1e-15
 
-#: module suffix of the generated code of each dimension (``sonine.py`` / ``sonine_d2.py``, ...)
-_SUFFIX = {3: "", 2: "_d2"}
 _GEN = {}
 
 
@@ -72,27 +71,18 @@ def _generated(dim: int):
     """
     dim = int(dim)
     if dim not in _GEN:
-        if dim not in _SUFFIX:
-            raise ValueError(f"no generated Sonine-order code for dimension {dim!r} (one of {sorted(_SUFFIX)})")
-        suf = _SUFFIX[dim]
-        S = importlib.import_module("granvisc._generated.sonine" + suf)
-        E = importlib.import_module("granvisc._generated.sonine_enskog" + suf)
-        P = importlib.import_module("granvisc._generated.pairs" + suf)
+        facts = dimension_facts(dim)
+        S = importlib.import_module(facts.module("sonine"))
+        E = importlib.import_module(facts.module("sonine_enskog"))
+        P = importlib.import_module(facts.module("pairs"))
         if (S.NMAX, E.KMAX, E.QMAX) != (_E.NMAX, KMAX, QMAX):  # pragma: no cover - regenerated inconsistently
             raise RuntimeError(f"generated code of dimension {dim}: NMAX, KMAX, QMAX differ from d = 3's")
         _GEN[dim] = types.SimpleNamespace(dim=dim, S=S, E=E, P=P)
     return _GEN[dim]
 
 
-def _dimension(mix) -> int:
-    """The mixture's dimension (3 for objects without one)."""
-    return int(getattr(mix, "dimension", 3))
-
-
-def _collision_weight(x, sig, chi, dim=3):
+def _collision_weight(x, sig, chi, dim):
     """:math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}` per unit n, shape (P, s, s) (3-d: the sigma_ij^2 of (35), (46))."""
-    if dim == 3:
-        return x[:, None, :] * sig**2 * chi
     return x[:, None, :] * sig ** (dim - 1) * chi
 
 
@@ -106,21 +96,20 @@ def _flat(mix):
             f(mix.alpha_ij, (N, s, s)), f(mix.phi, (N,)))
 
 
-def _nu_ref(m, d, ref, dim=3):
+def _nu_ref(m, d, ref, dim):
     """The unit frequency per unit n, :math:`\\sqrt\\pi\\sigma_{12}^{d-1}v_0` at T = 1 ((61); 3-d: sigma_12^2)."""
     a, b = ref
     sig = 0.5 * (d[:, a] + d[:, b])
     v0 = np.sqrt(2.0 * (1.0 / m[:, a] + 1.0 / m[:, b]))
-    if dim == 3:
-        return np.sqrt(np.pi) * sig * sig * v0
-    return np.sqrt(np.pi) * sig ** (dim - 1) * v0
+    nu = np.sqrt(np.pi)
+    for _ in range(dim - 1):  # sigma_12^(d-1), multiplied in as sqrt(pi) sigma sigma v0 (d = 3) always was
+        nu = nu * sig
+    return nu * v0
 
 
-def _density(x, d, phi, dim=3):
+def _density(x, d, phi, dim):
     """Number density n at phi = v_d n sum_i x_i sigma_i^d (v_3 = pi/6, v_2 = pi/4; diameters in their own units)."""
-    if dim == 3:
-        return phi / (np.pi / 6.0 * np.sum(x * d**3, axis=1))
-    return phi / (unit_ball_volume(dim) * np.sum(x * d**dim, axis=1))
+    return phi / (dimension_facts(dim).ball_volume * np.sum(x * d**dim, axis=1))
 
 
 def _order_of(cumulants):
@@ -130,32 +119,10 @@ def _order_of(cumulants):
 
 
 # ------------------------------------------------------------------ stage 4: homogeneous state with a_2..a_K
-@dataclass
-class SonineState:
-    """Homogeneous state (35) with Sonine coefficients a_{i,2}..a_{i,K} (:func:`homogeneous_state_sonine`).
-
-    Attributes
-    ----------
-    gamma : (..., s) temperature ratios T_i/T; a : (..., s, K - 1) a_{i,2}..a_{i,K} (empty for K = 0);
-    c : (..., s) c_i = 2 a_{i,2} of (43); zeta : (...) zeta* = zeta^(0)/nu; status : (...) int;
-    K : the order; mixture : the mixture; linear : the convention (see ``_kstate_eval``).
-    """
-
-    gamma: np.ndarray
-    a: np.ndarray
-    c: np.ndarray
-    zeta: np.ndarray
-    status: np.ndarray
-    K: int
-    mixture: Mixture | None = field(default=None, repr=False)
-    #: ``False``: the products-kept variant (``homogeneous_state_sonine(..., linear=False)``)
-    linear: bool = True
-
-
-def _moments(b_i, b_j, mu_ji, alpha, K, E=_E):
+def _moments(b_i, b_j, mu_ji, alpha, K, E):
     """(K, 2K - 1, P) collision moments of moments_sonine, cut to a_2..a_K (KMAX layout -> K layout).
 
-    ``E``: the generated sonine_enskog module of the dimension (default d = 3).
+    ``E``: the generated sonine_enskog module of the dimension.
     """
     t = np.array(np.broadcast_arrays(*E.moments_sonine(b_i, b_j, mu_ji, alpha)), dtype=float)
     W = t.reshape((KMAX, 2 * KMAX - 1) + t.shape[1:])[:K]
@@ -180,7 +147,7 @@ def _safe_solve(A, r):
     return x
 
 
-def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
+def _kstate_eval(m, x, w, alpha, logt, K, dim, linear=True):
     """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
 
     The moment equations (35) times (b_iV^2)^k, k = 1..K (derivations/sonine_enskog.py):
@@ -268,7 +235,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
     return gamma, a, zeta
 
 
-def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=None, linear=True, dim=3):
+def _kstate_root(m, x, w, alpha, logt, K, ok, dim, maxiter=None, linear=True):
     """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <=
     :data:`KSTATE_MAX_STEP`), at most ``maxiter`` (default :data:`KSTATE_MAXITER`) iterations.
 
@@ -285,13 +252,13 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=None, linear=True, dim=3):
     converged = np.zeros(P, dtype=bool)
     h = KSTATE_FD_STEP
     for _ in range(maxiter):
-        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, dim, linear)
         F = z[:, :-1] - z[:, -1:]
         J = np.empty((P, s - 1, s - 1))
         for k in range(s - 1):
             lt = logt.copy()
             lt[:, k] += h
-            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear, dim)
+            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, dim, linear)
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
         step = _safe_solve(J, -F)
         fine = np.all(np.isfinite(step), axis=1)
@@ -300,7 +267,7 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=None, linear=True, dim=3):
         converged |= fine & (np.max(np.abs(step), axis=1) < KSTATE_STEP_TOL)
         if np.all(converged | ~ok):
             break
-    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
+    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, dim, linear)
     return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= KSTATE_RESIDUAL_TOL * nu)
 
 
@@ -317,7 +284,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     library's state (which is linear), so it is solved here as well.
     """
     K = make_request(mixture, cumulants=K, engine=engine, on_failure=on_failure).cumulants
-    base = homogeneous_state(mixture, cumulants=K >= 2, engine=engine, on_failure=on_failure)
+    base = kernel_result(mixture, "driven", K >= 2, LEVEL["homogeneous"], engine, on_failure)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     shape = mixture.shape
@@ -325,7 +292,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
         a = (np.asarray(base.c)[..., None] / 2.0) if K == 2 else np.zeros(shape + (s, 0))
         return SonineState(gamma=base.gamma, a=a, c=np.asarray(base.c), zeta=base.zeta, status=base.status, K=K,
                            mixture=mixture)
-    dim = _dimension(mixture)
+    dim = mixture.dimension
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
     w = _collision_weight(x, sig, chi, dim)
     g0 = np.reshape(base.gamma, (P, s)).astype(float)
@@ -333,8 +300,8 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
     logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
     logt = logt - logt[:, -1:]
-    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter, linear, dim)
-    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
+    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, dim, maxiter, linear)
+    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, dim, linear)
     zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference, dim)
     good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))
     status = np.where(ok & ~good, status | _st.NO_CONVERGENCE, status)
@@ -362,7 +329,7 @@ def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
     if isinstance(state, SonineState):
         if state.K != K:
             raise ValueError(f"state has K = {state.K}; this call has cumulants of order K = {K}")
-        _check_state_mixture(state, mixture)
+        check_state_mixture(state, mixture)
         return state
     if isinstance(state, Result):
         want = K if K > 2 else (K == 2)
@@ -370,7 +337,7 @@ def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
         if isinstance(got, (bool, np.bool_)) != isinstance(want, bool) or got != want:
             raise ValueError(f"state was computed with cumulants={state.cumulants!r}; this call has cumulants of "
                              f"order K = {K} (pass homogeneous_state(mixture, cumulants={want!r}))")
-        _check_state_mixture(state, mixture)
+        check_state_mixture(state, mixture)
         s = mixture.s
         if K >= 2:  # a Result carries c_i = 2 a_{i,2} only; a_{i,3..K} enter the viscosity only through gamma, zeta
             a = np.full(mixture.shape + (s, K - 1), np.nan)
@@ -382,12 +349,11 @@ def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
     raise TypeError(f"state must be a granvisc Result or a SonineState; got {type(state).__name__}")
 
 
-def homogeneous_result(mixture: Mixture, K: int, *, engine: str = "auto", on_failure: str = "raise") -> Result:
-    """:func:`homogeneous_state_sonine` packaged as a :class:`granvisc.Result` (``cumulants=K``; viscosities NaN).
-
-    What :func:`granvisc.homogeneous_state` returns for an integer ``cumulants`` K >= 3.
-    """
-    st = homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
+def homogeneous_result(req: Request) -> Result:
+    """:func:`homogeneous_state_sonine` of a request packaged as a :class:`granvisc.Result` (``cumulants=K``;
+    viscosities NaN): what :func:`granvisc.homogeneous_state` returns for an integer ``cumulants`` K >= 3."""
+    mixture, K = req.mixture, req.cumulants
+    st = homogeneous_state_sonine(mixture, K, engine=req.engine, on_failure=req.on_failure)
     nan = np.full(np.shape(st.status), np.nan)
     return Result(eta=nan, eta_kinetic=nan, eta_kinetic_species=np.full(np.shape(st.gamma), np.nan),
                   eta_collisional=nan, gamma=st.gamma, c=st.c, zeta=st.zeta, pressure=nan, status=st.status,

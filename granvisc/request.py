@@ -190,7 +190,7 @@ def parse_state(state, mixture: Mixture, K: int):
             raise BadParameter("state", f"state was computed with cumulants={state.cumulants!r}; this call has "
                                f"cumulants={want!r} (pass homogeneous_state(mixture, cumulants={want!r}))")
     else:
-        from ._sonine_state import SonineState  # lazy: the Sonine-order modules import this one
+        from .states import SonineState
 
         if not isinstance(state, SonineState):
             raise TypeError("state must be a granvisc Result (from homogeneous_state) or a "

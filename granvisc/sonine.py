@@ -53,29 +53,30 @@ The library never imports SymPy; everything here is NumPy, vectorized over param
 
 from __future__ import annotations
 
-import numpy as np
-
-from . import status as _st
-from .defaults import CUMULANTS, SONINE, THERMOSTAT
 import os
 from dataclasses import dataclass
 
+import numpy as np
+
 from . import _engine
 from . import _sonine_kernel as SK
-from ._generated import sonine as _S
-from ._sonine_state import (KMAX, SonineState, _collision_weight, _density, _dimension, _flat, _generated, _nu_ref,
-                            _order_of, _state_for, homogeneous_state_sonine)
+from . import status as _st
+from ._first_sonine import LEVEL, kernel_result
+from ._sonine_state import (KMAX, _collision_weight, _density, _flat, _generated, _nu_ref, _order_of, _state_for,
+                            homogeneous_state_sonine)
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
 from ._sonine_state import QMAX, _kstate_eval, _kstate_root, homogeneous_result  # noqa: F401
+from .defaults import CUMULANTS, SONINE, SONINE_RTOL, THERMOSTAT
 from .mixture import Mixture
-from .request import make_request
-from .viscosity import SONINE_RTOL, THERMOSTATS, Result, check_sonine, homogeneous_state, shear_viscosity
+from .request import THERMOSTATS, Request, make_request
+from .result import Result
+from .states import SonineState
 
 __all__ = ["NMAX", "KMAX", "SONINE_RTOL", "SonineState", "homogeneous_state_sonine", "kinetic_viscosity_sonine",
            "shear_viscosity_sonine"]
 
 #: largest Sonine order available (the generated code's p, q < NMAX)
-NMAX = _S.NMAX
+NMAX = SK.NMAX
 # (KMAX, QMAX: granvisc._sonine_state, the homogeneous state with a_2..a_K; re-exported here)
 
 
@@ -100,7 +101,7 @@ class OrderInputs:
 
 def _inputs(mixture, thermostat, K, st) -> OrderInputs:
     """The engine's inputs at every point of ``mixture`` with the homogeneous state ``st`` of order K."""
-    dim = _dimension(mixture)
+    dim = mixture.dimension
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     gamma = np.reshape(st.gamma, (P, s)).astype(float)
@@ -143,7 +144,7 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
     etai = np.full((P, s), np.nan)
     status = np.zeros(P, dtype=np.int64)
     if idx.size:
-        kern = _engine.sonine_kernel(engine, inp.dim)
+        kern = _engine.sonine_kernel(engine, inp.dim)  # the python or the compiled twin of one source
         C = np.ascontiguousarray
         r_out, e_out, s_out = np.full((idx.size, SK.NOUT), np.nan), np.full((idx.size, s), np.nan), np.zeros(
             idx.size, dtype=np.int64)
@@ -157,7 +158,7 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
     error[~np.isfinite(error)] = np.nan
     return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=row[:, SK.ETA_C_], pressure=row[:, SK.PRESSURE_],
                 singular=(status & _st.SINGULAR) != 0, order=row[:, SK.ORDER_].astype(np.int64), error=error,
-                unconverged=(status & _st.SONINE_UNCONVERGED) != 0)
+                unconverged=(status & _st.SONINE_UNCONVERGED) != 0, dense=inp.point[:, SK.DENS_] > 0)
 
 
 def _solve(mixture, n, thermostat, K, st):
@@ -197,7 +198,7 @@ def kinetic_viscosity_sonine(mixture: Mixture, sonine: int = 2, thermostat: str 
     n = _check_order(req.sonine)
     K = req.cumulants
     if state is None and K <= 2:
-        state = homogeneous_state(mixture, cumulants=K == 2, on_failure="nan")
+        state = kernel_result(mixture, "driven", K == 2, LEVEL["homogeneous"], req.engine, "nan")
     st = _state_for(mixture, K, state, on_failure="nan")
     out = _solve_orders(mixture, thermostat, K, st, n, None, level=1)
     s = mixture.s
@@ -245,22 +246,29 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
     """
     req = make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol, engine=engine,
                        on_failure=on_failure, state=state)
-    sonine, rtol, K = req.sonine, req.rtol, req.cumulants
     if level not in (1, 2):
         raise ValueError(f"level must be 1 (kinetic) or 2 (full); got {level!r}")
-    if sonine == 1 and K <= 2 and not isinstance(state, SonineState):
-        from .viscosity import kinetic_viscosity
-        fn = shear_viscosity if level == 2 else kinetic_viscosity
-        return fn(mixture, thermostat, K == 2, engine=engine, on_failure=on_failure, state=state)
-    st = _state_for(mixture, K, state, engine=engine, on_failure=on_failure)
+    if req.first_sonine_kernel and not isinstance(req.state, SonineState):
+        return kernel_result(req.mixture, req.thermostat, req.cumulants == 2, level, req.engine, req.on_failure,
+                             req.state)
+    return solve_request(req, level)
+
+
+def solve_request(req: Request, level: int) -> Result:
+    """The order-N viscosity of a parsed request (level 2: full, 1: kinetic only) as a :class:`Result`.
+
+    The homogeneous state (given, or :func:`homogeneous_state_sonine` of order K), the engine's
+    solve at every point (:func:`_solve_orders`), then the status bits and NaN where they are fatal.
+    """
+    mixture, thermostat, sonine, rtol, K = req.mixture, req.thermostat, req.sonine, req.rtol, req.cumulants
+    st = _state_for(mixture, K, req.state, engine=req.engine, on_failure=req.on_failure)
     status = np.array(np.reshape(st.status, (mixture.size,)), copy=True)
-    eng = _engine.choose(engine, mixture.size, mixture.s)
+    eng = _engine.choose(req.engine, mixture.size, mixture.s)
     out = _solve_orders(mixture, thermostat, K, st, sonine, rtol, level, engine=eng)
     status = np.where(out["unconverged"], status | _st.SONINE_UNCONVERGED, status)
     eta_k = out["eta_k"]
     if level == 2:
-        fl = _flat(mixture)
-        eta_c = np.where(_density(fl[1], fl[2], fl[5], _dimension(mixture)) > 0, out["eta_c"], 0.0)
+        eta_c = np.where(out["dense"], out["eta_c"], 0.0)
         eta = eta_k + eta_c
     else:
         eta_c = eta = np.full(eta_k.shape, np.nan)
@@ -268,11 +276,11 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
     status = np.where(np.isfinite(eta_k) & ~(eta_k > 0), status | _st.NEGATIVE_ETA_K, status)
     status = np.where(np.isfinite(eta) & (eta_k > 0) & ~(eta > 0), status | _st.NEGATIVE_ETA, status)
     bad = _st.fatal(status)
-    if np.any(bad) and on_failure == "raise":
+    if np.any(bad) and req.on_failure == "raise":
         p = int(np.flatnonzero(bad)[0])
         where = mixture[np.unravel_index(p, mixture.shape)] if mixture.shape else mixture
         raise _st.NoPhysicalSolution(f"{_st.describe(status[p])} at {where!r} (Sonine order {sonine!r}, "
-                                     f"cumulants={cumulants!r}); {int(np.sum(bad))} of {bad.size} point(s) "
+                                     f"cumulants={req.cumulants_value!r}); {int(np.sum(bad))} of {bad.size} point(s) "
                                      "affected. Pass on_failure='nan' to get NaN there with a status flag.")
     shape, s = mixture.shape, mixture.s
     nanif = lambda v: np.where(bad, np.nan, v).reshape(shape)  # noqa: E731
@@ -282,5 +290,5 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
                   eta_kinetic_species=np.where(bad[:, None], np.nan, out["etai"]).reshape(shape + (s,)),
                   eta_collisional=nanif(eta_c), gamma=st.gamma, c=st.c, zeta=st.zeta,
                   pressure=pressure, status=status.reshape(shape), thermostat=thermostat,
-                  cumulants=K if K > 2 else K == 2, mixture=mixture,
+                  cumulants=req.cumulants_value, mixture=mixture,
                   sonine=out["order"].reshape(shape), truncation_error=err)

@@ -8,35 +8,34 @@ the collisional transfer is (50) and the pressure (36).  All collision
 integrals are generated from the SymPy derivations (``granvisc/_generated``);
 this module only validates, dispatches and packages.
 
-Beyond the first Sonine approximation (``sonine=N`` or ``"auto"``, ``cumulants=K``) the
-calculation is ``granvisc.sonine``'s (imported on first use); ``sonine=1`` with a bool
-``cumulants`` is the first-Sonine kernel, unchanged.
+Every function parses its arguments into one :class:`granvisc.request.Request`; ``sonine=1`` with
+a bool ``cumulants`` runs the first-Sonine kernel (:mod:`granvisc._first_sonine`), unchanged, and
+beyond the first Sonine approximation (``sonine=N`` or ``"auto"``, ``cumulants=K``) the
+calculation is ``granvisc.sonine``'s.  Layers (imports one way): request -> state
+(:mod:`granvisc._first_sonine`, :mod:`granvisc._sonine_state`) -> engine (:mod:`granvisc.sonine`,
+:mod:`granvisc._sonine_kernel`) -> this module.
 """
 
 from __future__ import annotations
 
 import numbers
-import os
 
 import numpy as np
 
-from . import _engine
 from . import defaults as _defaults
 from . import request as _request
-from . import fields as _f
-from . import status as _st
+from . import sonine as _sonine
+from ._first_sonine import LEVEL as _LEVEL
+from ._first_sonine import kernel_result
 from .defaults import CUMULANTS, SONINE, THERMOSTAT
 from .mixture import Mixture
 from .result import Result
-from .validate import strict_bool
 
 __all__ = ["shear_viscosity", "homogeneous_state", "kinetic_viscosity", "Result", "THERMOSTATS", "SONINE_RTOL",
            "check_sonine"]
 
 #: thermostat name -> kappa = xi^(0)/zeta^(0) in (46) (granvisc.request's, the one place)
 THERMOSTATS = _request.THERMOSTATS
-
-_LEVEL = {"homogeneous": 0, "kinetic": 1, "full": 2}
 
 #: default relative tolerance of ``sonine="auto"`` (set in granvisc.defaults; re-exported here)
 SONINE_RTOL = _defaults.SONINE_RTOL
@@ -48,99 +47,6 @@ def check_sonine(sonine, rtol=SONINE_RTOL):
     The parser is :func:`granvisc.request.parse_sonine` (kept under this name for its callers).
     """
     return _request.parse_sonine(sonine, rtol)
-
-
-def _cumulant_order(cumulants) -> bool:
-    """True for an integer ``cumulants`` >= 2 (a_2..a_K: granvisc.sonine); bools, 0 and 1 are the kernel's."""
-    return (isinstance(cumulants, numbers.Integral) and not isinstance(cumulants, (bool, np.bool_))
-            and int(cumulants) >= 2)
-
-
-def _flatten(mix: Mixture):
-    """C-contiguous, writable float copies of the kernel's inputs, one row per point.
-
-    Writable on purpose: Numba compiles a separate specialisation for every pattern of
-    read-only arguments, and the Mixture's broadcast views are read-only.
-    """
-    N = mix.size
-    s = mix.s
-
-    def flat(a, shape):
-        return np.array(np.reshape(a, shape), dtype=float, order="C", copy=True)
-
-    return (flat(mix.masses, (N, s)), flat(mix.fractions, (N, s)), flat(mix.diameters, (N, s)),
-            flat(mix.chi, (N, s, s)), flat(mix.alpha_ij, (N, s, s)), flat(mix.phi, (N,)))
-
-
-def _check_state_mixture(state: Result, mix: Mixture) -> None:
-    """Raise ValueError unless ``state`` belongs to ``mix`` (:func:`granvisc.request.check_state_mixture`)."""
-    _request.check_state_mixture(state, mix)
-
-
-def _run(mix: Mixture, thermostat, cumulants, level, engine, on_failure, state=None):
-    if not isinstance(mix, Mixture):
-        raise TypeError(f"mixture must be a granvisc.Mixture; got {type(mix).__name__}")
-    if not isinstance(thermostat, str) or thermostat not in THERMOSTATS:
-        raise ValueError(f"thermostat must be one of {sorted(THERMOSTATS)}; got {thermostat!r}")
-    cumulants = strict_bool(cumulants, "cumulants", strings=False)
-    if not isinstance(on_failure, str) or on_failure not in ("raise", "nan"):
-        raise ValueError(f"on_failure must be 'raise' or 'nan'; got {on_failure!r}")
-    kappa_val = THERMOSTATS[thermostat]
-    N, s = mix.size, mix.s
-    m, x, d, chi, alpha, phi = _flatten(mix)
-    kappa = np.full(N, kappa_val)
-    scal = np.full((N, _f.NSCALARS), np.nan)
-    gam = np.full((N, s), np.nan)
-    given = state is not None
-    if given:
-        if not isinstance(state, Result):
-            raise TypeError(f"state must be a granvisc Result (from homogeneous_state); got {type(state).__name__}")
-        if state.gamma.shape != mix.shape + (s,):
-            raise ValueError(f"state has the shape {state.gamma.shape[:-1]} and {state.gamma.shape[-1]} species; "
-                             f"the mixture {mix.shape} and {s}")
-        if state.cumulants != bool(cumulants):
-            raise ValueError(f"state was computed with cumulants={state.cumulants}; this call has cumulants={bool(cumulants)}")
-        _check_state_mixture(state, mix)
-        gam[:] = state.gamma.reshape(N, s)
-    cc = np.full((N, s), np.nan)
-    etai = np.full((N, s), np.nan)
-    stat = np.zeros(N, dtype=np.int64)
-    eng = _engine.choose(engine, N, s)
-    K = _engine.kernel(eng, mix.dimension)
-    if N:
-        if eng == "numba":
-            nchunks = max(1, min(N, 8 * (os.cpu_count() or 1)))
-            K.solve_many(m, x, d, chi, alpha, phi, mix.reference[0], mix.reference[1], bool(cumulants), kappa,
-                         level, scal, gam, cc, etai, stat, nchunks, given)
-        else:
-            W1 = np.empty((K.NW1, s))
-            W2 = np.empty((K.NW2, s, s))
-            for p in range(N):
-                stat[p] = K.solve_point(m[p], x[p], d[p], chi[p], alpha[p], phi[p], mix.reference[0], mix.reference[1],
-                                        s, bool(cumulants), kappa_val, level, scal[p], gam[p], cc[p], etai[p], W1, W2,
-                                        given)
-    bad = _st.fatal(stat)
-    if np.any(bad) and on_failure == "raise":
-        p = int(np.flatnonzero(bad)[0])
-        where = mix[np.unravel_index(p, mix.shape)] if mix.shape else mix
-        raise _st.NoPhysicalSolution(
-            f"{_st.describe(stat[p])} at {where!r} (thermostat={thermostat!r}, cumulants={bool(cumulants)}); "
-            f"{int(bad.sum())} of {N} point(s) affected. Pass on_failure='nan' to get NaN there with a status flag."
-        )
-    # where eta_k or eta is not positive, no viscosity output is physical
-    neg = (stat & (_st.NEGATIVE_ETA_K | _st.NEGATIVE_ETA)) != 0
-    scal[neg, _f.ETA] = np.nan
-    scal[neg, _f.ETA_KINETIC] = np.nan
-    scal[neg, _f.ETA_COLLISIONAL] = np.nan
-    etai[neg] = np.nan
-    shape = mix.shape
-    return scal.reshape(shape + (_f.NSCALARS,)), gam.reshape(shape + (s,)), cc.reshape(shape + (s,)), etai.reshape(shape + (s,)), stat.reshape(shape)
-
-
-def _scalars(scal, computed=_f.COLUMNS) -> dict:
-    """The kernel's output rows as Result fields by name (granvisc.fields); names not ``computed`` are NaN."""
-    return {name: scal[..., _f.index(name)] if name in computed else np.full(scal.shape[:-1], np.nan)
-            for name in _f.COLUMNS}
 
 
 def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: bool | int = CUMULANTS, *, sonine=SONINE,
@@ -209,17 +115,7 @@ def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: b
     """
     req = _request.make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
                                 engine=engine, on_failure=on_failure, state=state)
-    sonine, rtol, cumulants = req.sonine, req.rtol, req.cumulants_value
-    if sonine != 1 or _cumulant_order(cumulants):
-        from . import sonine as _sonine  # lazy: granvisc.sonine imports granvisc.viscosity
-
-        return _sonine.shear_viscosity_sonine(mixture, sonine, thermostat, cumulants, rtol=rtol, engine=engine,
-                                              on_failure=on_failure, state=state)
-    scal, gam, cc, etai, stat = _run(mixture, thermostat, cumulants, _LEVEL["full"], engine, on_failure, state)
-    return Result(
-        **_scalars(scal), eta_kinetic_species=etai, gamma=gam, c=cc, status=stat, thermostat=thermostat,
-        cumulants=bool(cumulants), mixture=mixture, sonine=np.ones(stat.shape, dtype=np.int64),
-    )
+    return _calculate(req, _LEVEL["full"])
 
 
 def kinetic_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: bool | int = CUMULANTS, *, sonine=SONINE,
@@ -233,17 +129,7 @@ def kinetic_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants:
     """
     req = _request.make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
                                 engine=engine, on_failure=on_failure, state=state)
-    sonine, rtol, cumulants = req.sonine, req.rtol, req.cumulants_value
-    if sonine != 1 or _cumulant_order(cumulants):
-        from . import sonine as _sonine
-
-        return _sonine.shear_viscosity_sonine(mixture, sonine, thermostat, cumulants, rtol=rtol, engine=engine,
-                                              on_failure=on_failure, state=state, level=1)
-    scal, gam, cc, etai, stat = _run(mixture, thermostat, cumulants, _LEVEL["kinetic"], engine, on_failure, state)
-    return Result(
-        **_scalars(scal, ("eta_kinetic", "zeta")), eta_kinetic_species=etai, gamma=gam, c=cc, status=stat,
-        thermostat=thermostat, cumulants=bool(cumulants), mixture=mixture, sonine=np.ones(stat.shape, dtype=np.int64),
-    )
+    return _calculate(req, _LEVEL["kinetic"])
 
 
 def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, engine: str = "auto",
@@ -256,16 +142,23 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, en
     integer K in [2, 5]: the state with :math:`a_{i,2}..a_{i,K}`
     (``granvisc.sonine.homogeneous_state_sonine``; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
     """
-    cumulants = _request.make_request(mixture, cumulants=cumulants, engine=engine, on_failure=on_failure).cumulants_value
-    if _cumulant_order(cumulants):
-        from . import sonine as _sonine
+    req = _request.make_request(mixture, cumulants=cumulants, engine=engine, on_failure=on_failure)
+    if req.cumulants > 2:
+        return _sonine.homogeneous_result(req)
+    return kernel_result(mixture, "driven", req.cumulants == 2, _LEVEL["homogeneous"], req.engine, req.on_failure)
 
-        K = _sonine._order_of(cumulants)
-        if K > 2:
-            return _sonine.homogeneous_result(mixture, K, engine=engine, on_failure=on_failure)
-        cumulants = True
-    scal, gam, cc, etai, stat = _run(mixture, "driven", cumulants, _LEVEL["homogeneous"], engine, on_failure)
-    return Result(
-        **_scalars(scal, ("zeta",)), eta_kinetic_species=np.full(gam.shape, np.nan), gamma=gam, c=cc, status=stat,
-        thermostat="driven", cumulants=bool(cumulants), mixture=mixture,
-    )
+
+def _cumulant_order(cumulants) -> bool:
+    """True for an integer ``cumulants`` >= 2 (a_2..a_K: granvisc.sonine); bools, 0 and 1 are the kernel's
+    (kept for granvisc.sweep, which reads it from here)."""
+    return (isinstance(cumulants, numbers.Integral) and not isinstance(cumulants, (bool, np.bool_))
+            and int(cumulants) >= 2)
+
+
+def _calculate(req: _request.Request, level: int) -> Result:
+    """The viscosity of a parsed request: the first-Sonine kernel (N = 1 with K = 0 or 2 and no SonineState)
+    or the Sonine-order solve (:func:`granvisc.sonine.solve_request`)."""
+    if req.first_sonine_kernel and not isinstance(req.state, _sonine.SonineState):
+        return kernel_result(req.mixture, req.thermostat, req.cumulants == 2, level, req.engine, req.on_failure,
+                             req.state)
+    return _sonine.solve_request(req, level)

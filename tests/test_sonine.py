@@ -285,8 +285,8 @@ def test_exchange_identical_species_and_tracer_at_every_order(n):
     et, _, _ = GS.kinetic_viscosity_sonine(tr, n)
     ep, _, _ = GS.kinetic_viscosity_sonine(pure, n)
     # the reduced units differ (nu of the pair (1, 2) vs of species 2 alone): compare eta/nu_ref
-    nu_t = GS._nu_ref(np.array([tr.masses]), np.array([tr.diameters]), (0, 1))[0]
-    nu_p = GS._nu_ref(np.array([pure.masses]), np.array([pure.diameters]), (0, 0))[0]
+    nu_t = GS._nu_ref(np.array([tr.masses]), np.array([tr.diameters]), (0, 1), 3)[0]
+    nu_p = GS._nu_ref(np.array([pure.masses]), np.array([pure.diameters]), (0, 0), 3)[0]
     assert et / nu_t == pytest.approx(ep / nu_p, rel=1e-7)  # O(x_1) = 1e-9 times O(10) coefficients
 
 

@@ -265,12 +265,12 @@ def test_order_two_moment_equations_are_todays_state():
     ref = gv.homogeneous_state(mix)
     m, x, w, alpha, d = _wmat(mix)
     lt = np.log(ref.gamma) - np.log(ref.gamma[:, -1:]) + np.array([0.05, 0.0])
-    lt, conv = GS._kstate_root(m, x, w, alpha, lt, 2, np.ones(len(lt), bool))
-    g, a, z = GS._kstate_eval(m, x, w, alpha, lt, 2)
+    lt, conv = GS._kstate_root(m, x, w, alpha, lt, 2, np.ones(len(lt), bool), 3)
+    g, a, z = GS._kstate_eval(m, x, w, alpha, lt, 2, 3)
     assert np.all(conv)
     np.testing.assert_allclose(g, ref.gamma, rtol=1e-11)  # two root searches to ~1e-13; measured 2e-14
     np.testing.assert_allclose(2 * a[:, :, 0], ref.c, rtol=1e-10, atol=1e-14)  # measured 3e-13
-    np.testing.assert_allclose(np.sum(x * g * z, 1) / GS._nu_ref(m, d, mix.reference), ref.zeta, rtol=1e-11)
+    np.testing.assert_allclose(np.sum(x * g * z, 1) / GS._nu_ref(m, d, mix.reference, 3), ref.zeta, rtol=1e-11)
 
 
 def test_one_species_order_two_is_van_noije_ernst():
@@ -279,7 +279,7 @@ def test_one_species_order_two_is_van_noije_ernst():
     al = np.array([0.95, 0.8, 0.6, 0.3])
     one = gv.Mixture(masses=[1.0], diameters=[1.0], fractions=[1.0], phi=0.0, alpha=al)
     m, x, w, alpha, d = _wmat(one)
-    _, a, _ = GS._kstate_eval(m, x, w, alpha, np.zeros((4, 1)), 2)
+    _, a, _ = GS._kstate_eval(m, x, w, alpha, np.zeros((4, 1)), 2, 3)
     want = 16 * (1 - al) * (1 - 2 * al**2) / (81 - 17 * al + 30 * al**2 * (1 - al))
     np.testing.assert_allclose(a[:, 0, 0], want, rtol=1e-12)  # exact rational functions; measured 4e-15
 
@@ -488,7 +488,7 @@ def test_dense_order_n_system_against_50_digits(n):
     m, x, d, chi, alpha, phi = GS._flat(mix)
     st = gv.homogeneous_state(mix)
     gamma, c = st.gamma.reshape(1, 2), st.c.reshape(1, 2)
-    zeta = np.reshape(st.zeta, (1,)) * GS._nu_ref(m, d, mix.reference)
+    zeta = np.reshape(st.zeta, (1,)) * GS._nu_ref(m, d, mix.reference, 3)
     dens = GS._density(x, d, phi, 3)
     Mf, rf = GS.order_n_system(GS._inputs(mix, "driven", 2, st), 0, n)  # the engine's own assembly
     Mf, rf = Mf[None], rf[None]
