@@ -3,6 +3,13 @@
 Prints a table and writes JSON; it is not a test.  Run::
 
     python benchmarks/bench_sonine.py [--points 100000] [--repeats 5] [--json book/data/benchmarks/sonine_runtime.json]
+    python benchmarks/bench_sonine.py --speed [--points 100000] [--repeats 5]   # the speed lines only
+
+The speed lines (always printed first): binary points/s at N = 1 (the first-Sonine kernel) and at
+``sonine="auto"`` (the order-N engine, default rtol), each the median of ``--repeats`` over the
+batch, against a naive per-point loop (one ``Mixture`` and one call per point, over
+``--naive-points`` of them) in the same run, and the same per point single-threaded
+(``numba.set_num_threads(1)``), in microseconds.  The machine may be shared: compare the ratios.
 
 For every setting (N = 1 .. NMAX fixed, ``auto`` at rtol = 1e-3 and 1e-4):
 
@@ -98,14 +105,52 @@ def timed(fn, repeats):
     return statistics.median(ts), ts
 
 
+def speed(P, repeats, naive_points):
+    """The speed lines: (batch points/s, naive loop points/s, single-thread us/point) at N = 1 and auto."""
+    import numba
+
+    pts = random_points(P)
+    mix = gv.Mixture(**pts)
+    one = [gv.Mixture(**{k: float(v[i]) for k, v in pts.items()}) for i in range(naive_points)]
+    out = {}
+    for name, kw in (("N = 1", {}), ("auto", {"sonine": "auto"})):
+        gv.shear_viscosity(gv.Mixture(**random_points(200, seed=1)), on_failure="nan", **kw)  # compile / load cache
+        gv.shear_viscosity(one[0], on_failure="nan", **kw)
+        t, _ = timed(lambda: gv.shear_viscosity(mix, on_failure="nan", **kw), repeats)
+
+        def naive():
+            for m in one:
+                gv.shear_viscosity(m, on_failure="nan", **kw)
+
+        tn, _ = timed(naive, max(1, repeats // 2))
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)
+        try:
+            t1, _ = timed(lambda: gv.shear_viscosity(mix, on_failure="nan", **kw), max(1, repeats // 2))
+        finally:
+            numba.set_num_threads(threads)
+        out[name] = dict(points_per_s=P / t, naive_points_per_s=naive_points / tn, ratio=(P / t) / (naive_points / tn),
+                         us_per_point_1_thread=1e6 * t1 / P, threads=threads)
+        o = out[name]
+        print(f"speed {name:<6}: {o['points_per_s']:.3g} points/s ({threads} threads, median of {repeats}); naive "
+              f"per-point loop {o['naive_points_per_s']:.3g} points/s (x{o['ratio']:.0f}); single thread "
+              f"{o['us_per_point_1_thread']:.2f} us/point", flush=True)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--points", type=int, default=100_000)
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--naive-points", type=int, default=300, help="points of the naive per-point loop")
+    ap.add_argument("--speed", action="store_true", help="print the speed lines only")
     ap.add_argument("--json", default=str(ROOT / "book" / "data" / "benchmarks" / "sonine_runtime.json"),
                     help="write the figures here ('' for none)")
     a = ap.parse_args()
     P = a.points
+    speed_lines = speed(P, a.repeats, a.naive_points)
+    if a.speed:
+        return
     mix = gv.Mixture(**random_points(P))
     warm = gv.Mixture(**random_points(200, seed=1))
     for s, r in SETTINGS:  # compile (or load from the cache) every engine before timing
@@ -167,7 +212,7 @@ def main():
         reference_converged_1e4_share=float(np.mean(good)), reference_divergent_share=ref_divergent,
         esmc_rows=int(len(rows["eta"])), cpu_count=os.cpu_count(),
         numba_threads=int(__import__("numba").get_num_threads()), machine=platform.machine(),
-        python=platform.python_version(), date=time.strftime("%Y-%m-%d %H:%M"), results=out,
+        python=platform.python_version(), date=time.strftime("%Y-%m-%d %H:%M"), results=out, speed=speed_lines,
     )
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
