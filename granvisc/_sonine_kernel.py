@@ -200,6 +200,8 @@ def solve_linear(A, r, k, colmax):
     Sonine-order and homogeneous-state solves): a non-finite entry, or a pivot not above
     :data:`PIVOT_TOL` times the largest entry of its column (``colmax``: work array, k).
     """
+    for col in range(k):
+        colmax[col] = 0.0
     for row in range(k):
         sc = 0.0
         for col in range(k):
@@ -209,12 +211,8 @@ def solve_linear(A, r, k, colmax):
         if sc > 0.0:
             for col in range(k):
                 A[row, col] /= sc
+                colmax[col] = max(colmax[col], abs(A[row, col]))
             r[row] /= sc
-    for col in range(k):
-        cm = 0.0
-        for row in range(k):
-            cm = max(cm, abs(A[row, col]))
-        colmax[col] = cm
     for col in range(k):
         piv = col
         for row in range(col + 1, k):

@@ -145,15 +145,16 @@ def _solve_orders(mixture, thermostat, K, st, sonine, rtol, level=2, engine="pyt
     status = np.zeros(P, dtype=np.int64)
     if idx.size:
         kern = _engine.sonine_kernel(engine, inp.dim)  # the python or the compiled twin of one source
-        C = np.ascontiguousarray
-        r_out, e_out, s_out = np.full((idx.size, SK.NOUT), np.nan), np.full((idx.size, s), np.nan), np.zeros(
-            idx.size, dtype=np.int64)
+        every = idx.size == P  # (no copies of the inputs and outputs where every point has a state)
+        pick = (lambda a: a) if every else (lambda a: np.ascontiguousarray(a[idx]))  # noqa: E731
+        r_out, e_out, s_out = (row, etai, status) if every else (row[idx], etai[idx], status[idx])
         nchunks = max(1, min(idx.size, 8 * (os.cpu_count() or 1))) if engine == "numba" else 1
         with np.errstate(all="ignore"):  # the plain-Python engine: IEEE results as compiled (error_model numpy)
-            kern.solve_orders_many(C(inp.point[idx]), C(inp.species[idx]), C(inp.pairs[idx]), bool(K >= 2),
-                                   int(level), n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0), r_out,
-                                   e_out, s_out, nchunks)
-        row[idx], etai[idx], status[idx] = r_out, e_out, s_out
+            kern.solve_orders_many(pick(inp.point), pick(inp.species), pick(inp.pairs), bool(K >= 2), int(level),
+                                   n_lo, n_hi, auto, float(rtol if rtol is not None else 0.0), r_out, e_out, s_out,
+                                   nchunks)
+        if not every:
+            row[idx], etai[idx], status[idx] = r_out, e_out, s_out
     error = row[:, SK.ERROR_]
     error[~np.isfinite(error)] = np.nan
     return dict(eta_k=etai.sum(axis=1), etai=etai, eta_c=row[:, SK.ETA_C_], pressure=row[:, SK.PRESSURE_],

@@ -190,3 +190,42 @@ MUTANTS = [
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.0)",
        "return 2.0 * (np.asarray(q) / np.asarray(gamma) ** 2 - 1.01)", ESMC_STAGES, ESMC_SLOW),
 ]
+
+# ------------------------------------------------------------------ the order-N solve (granvisc/_sonine_kernel.py)
+# (appended for issue 19: the one engine of the Sonine-order solve; its tests run the plain-Python engine on a
+# handful of points, so no Numba compilation is needed to kill these)
+STAGES = STAGES + ("order-N solve",)
+ORDER_N_SYSTEM = ["tests/test_sonine_dense.py::test_dense_order_n_system_against_50_digits",
+                  "tests/test_sonine.py::test_second_sonine_is_chapman_cowling_exactly"]
+ORDER_N_ETA = ["tests/test_sonine_dense.py::test_dense_order_one_is_todays_result",
+               "tests/test_sonine.py::test_second_sonine_is_chapman_cowling_exactly"]
+ORDER_N_ERROR = ["tests/test_sonine_api.py::test_fixed_order_truncation_error_is_the_change_from_the_order_before",
+                 "tests/test_sonine_api.py::test_auto_stops_at_the_first_of_two_successive_changes_within_rtol",
+                 "tests/test_sonine_engine.py::test_auto_does_not_stop_where_the_first_two_orders_agree_by_accident"]
+MUTANTS += [
+    _m("order-n-cross-block-1pct", "order-N solve", "granvisc/_sonine_kernel.py",
+       "M[i, u, j, v] += w * t[NMAX * NMAX + u * NMAX + v]",
+       "M[i, u, j, v] += 1.01 * w * t[NMAX * NMAX + u * NMAX + v]", ORDER_N_SYSTEM),
+    _m("order-n-dilation-half-1pct", "order-N solve", "granvisc/_sonine_kernel.py",
+       "M[i, u, i, v] += 0.5 * zeta * dil[u * NMAX + v]", "M[i, u, i, v] += 0.505 * zeta * dil[u * NMAX + v]",
+       ORDER_N_SYSTEM),
+    _m("order-n-norm-weight-higher-moments-1pct", "order-N solve", "granvisc/_sonine_kernel.py",
+       "M[i, u, i, u] += (tz - 0.5 * xi) * nrm[u]", "M[i, u, i, u] += (tz - 0.5 * xi) * nrm[u] * (1.0 + 0.01 * (u > 0))",
+       ORDER_N_SYSTEM),
+    _m("order-n-shift-weight-higher-moments-1pct", "order-N solve", "granvisc/_sonine_kernel.py",
+       "rhs[i, u] -= f * lam[u]", "rhs[i, u] -= f * lam[u] * (1.0 + 0.01 * (u > 0))", ORDER_N_SYSTEM),
+    _m("order-n-eta-moment-weight-gamma", "order-N solve", "granvisc/_sonine_kernel.py",
+       "e = spc[FRACTION_, i] * spc[GAMMA_, i] ** 2 * r[i * n] * pt[NU_REF_]",
+       "e = spc[FRACTION_, i] * spc[GAMMA_, i] ** 2.02 * r[i * n] * pt[NU_REF_]", ORDER_N_ETA),
+    _m("order-n-truncation-error-relative-to-previous", "order-N solve", "granvisc/_sonine_kernel.py",
+       "change = abs(val - prev) / abs(val)", "change = abs(val - prev) / abs(prev)", ORDER_N_ERROR),
+    _m("order-n-auto-stops-at-one-small-change", "order-N solve", "granvisc/_sonine_kernel.py",
+       "return n >= AUTO_MIN_ORDER and change <= rtol and change_before <= rtol",
+       "return n >= 2 and change <= rtol", ORDER_N_ERROR[1:]),
+    _m("order-n-auto-states-only-the-last-change", "order-N solve", "granvisc/_sonine_kernel.py",
+       "out_row[ERROR_] = max(change, change_before) if (auto and n >= AUTO_MIN_ORDER) else change",
+       "out_row[ERROR_] = change", ORDER_N_ERROR[1:]),
+    _m("order-n-pivot-tolerance-1e-17", "order-N solve", "granvisc/_sonine_kernel.py",
+       "PIVOT_TOL = 1e-14\n", "PIVOT_TOL = 1e-17\n",
+       ["tests/test_sonine_engine.py::test_one_linear_solver_and_its_singular_rule"]),
+]
