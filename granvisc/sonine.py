@@ -19,7 +19,7 @@ N_p and the dilation matrix are generated (``granvisc/_generated/sonine.py``, de
 ``derivations/sonine.py``); D is the time derivative through T and the thermostat term of (1)
 acting on f^(1) (its p = q = 0 element is the -(1/2)(xi + zeta) of (46)).
 
-Dense mixtures (stage 3): the right-hand side of row (i, p) is
+Dense mixtures: the right-hand side of row (i, p) is
 :math:`\\delta_{p0}/T_i - \\sum_j\\tilde\\Lambda^p_{ij}`, the shift term (C2) projected on
 :math:`V_xV_yS_p` (``granvisc/_generated/sonine_enskog.py``; p = 0 is (49)), and the collisional
 transfer is (50) with the order-N :math:`\\eta^k_i`: the f^(1) part of (22) has the weight
@@ -44,11 +44,14 @@ Hard disks (``Mixture(..., dimension=2)``, issue 12): the same system with the d
 modules (``sonine_d2``, ``sonine_enskog_d2``, ``pairs_d2``; the same names, arguments and outputs),
 :math:`\\sigma_{ij}^{d-1}` for :math:`\\sigma_{ij}^2` in the collision frequencies,
 :math:`\\sigma_{ij}^d` for :math:`\\sigma_{ij}^3` in the shift and transfer terms, and
-:math:`\\tfrac{d+1}2\\zeta^{(0)}` for the :math:`2\\zeta^{(0)}` of D; the dimension is passed down
-explicitly (``dim``, from ``mixture.dimension``), and the d = 3 path performs the same floating-point
-operations as before.
+:math:`\\tfrac{d+1}2\\zeta^{(0)}` for the :math:`2\\zeta^{(0)}` of D; the dimension is the mixture's
+(``mixture.dimension``; its facts from :mod:`granvisc.dimensions`), the engine's d = 2 twin has
+``DIM = 2`` and the ``*_d2`` generated functions bound (:func:`granvisc._engine.sonine_kernel`).
 
-The library never imports SymPy; everything here is NumPy, vectorized over parameter points.
+The library never imports SymPy.  The per-point work (assembly, the one linear solver, order after
+order and the stop of ``sonine="auto"``) is :mod:`granvisc._sonine_kernel`, one source run as
+imported (``engine="python"``) or compiled by :mod:`granvisc._engine` (``"numba"``); this module
+prepares its named inputs (NumPy, vectorized over points) and packages the :class:`Result`.
 """
 
 from __future__ import annotations
@@ -224,9 +227,10 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
     sonine : int or "auto"
         1 with ``cumulants`` False/True (or 0, 1, 2) delegates to :func:`granvisc.shear_viscosity`
         (identical result).  2..NMAX: the order-N system of this module (dilute and dense).
-        ``"auto"``: at every point the smallest order n >= 2 whose eta* differs from the order
-        n - 1 by at most ``rtol`` (relative); where no order up to NMAX does, the NMAX value with the
-        soft status bit :data:`granvisc.status.SONINE_UNCONVERGED`.
+        ``"auto"``: at every point the smallest order n >= 3 whose eta* differs from the order
+        n - 1, and the order n - 1 from n - 2, by at most ``rtol`` (relative;
+        :func:`granvisc._sonine_kernel.converged`); where no order up to NMAX does, the NMAX value
+        with the soft status bit :data:`granvisc.status.SONINE_UNCONVERGED`.
     cumulants : bool or int
         False: Maxwellian f^(0); True (= 2): a_2 only, the library's state; K in 3..KMAX: the
         homogeneous state with a_2..a_K (:func:`homogeneous_state_sonine`; see the module
@@ -243,7 +247,8 @@ def shear_viscosity_sonine(mixture: Mixture, sonine=SONINE, thermostat: str = TH
     -------
     Result
         As :func:`granvisc.shear_viscosity` (``c`` = 2 a_{i,2}), with ``sonine`` the order used per
-        point and ``truncation_error`` :math:`|\\eta_N-\\eta_{N-1}|/|\\eta_N|` (None at a fixed N = 1).
+        point and ``truncation_error`` :math:`|\\eta_N-\\eta_{N-1}|/|\\eta_N|` (None at a fixed N = 1; in
+        auto the larger of that and :math:`|\\eta_{N-1}-\\eta_{N-2}|/|\\eta_{N-1}|`).
     """
     req = make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol, engine=engine,
                        on_failure=on_failure, state=state)

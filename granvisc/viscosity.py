@@ -72,9 +72,11 @@ def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: b
         Sonine order N of the first-order distribution (``granvisc.sonine``): 1 (default) is
         the first Sonine approximation (46), this kernel, unchanged bit for bit; 2..NMAX (6) solves
         the sN x sN system that generalizes (46) (dilute and dense; (50) with the order-N
-        :math:`\\eta^k_i`); ``"auto"``: at every point the smallest N >= 2 whose result changes
-        from N - 1 by at most ``rtol`` (relative), else the N = NMAX value with the soft status
-        bit :data:`granvisc.status.SONINE_UNCONVERGED`.  Anything else (other strings, bools,
+        :math:`\\eta^k_i`); ``"auto"``: at every point the smallest N >= 3 whose result changes
+        from N - 1, and changed from N - 2 to N - 1, by at most ``rtol`` (relative; one small change
+        can be an accident of the first two orders), else the N = NMAX value with the soft status
+        bit :data:`granvisc.status.SONINE_UNCONVERGED`; ``truncation_error`` is then the larger of
+        the two changes.  Anything else (other strings, bools,
         floats, integers outside [1, 6]) is a ``ValueError``.
     rtol : float
         Relative tolerance of ``sonine="auto"``, in (0, 1); default
@@ -82,8 +84,9 @@ def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: b
     engine : {"auto", "python", "numba"}
         ``"auto"``: by cost, points x s^3 (plain Python below 64 binary points, or one
         point of 8 species; Numba-compiled above).  Both engines run the same algorithm
-        and give the same status and, to rounding, the same numbers.  (The first-Sonine
-        kernel and the homogeneous state; the order-N solve is NumPy.)
+        and give the same status and, to rounding, the same numbers (the first-Sonine
+        kernel, :mod:`granvisc._kernel`, and the order-N solve, :mod:`granvisc._sonine_kernel`:
+        each one source, run as imported or compiled).
     on_failure : {"raise", "nan"}
         Where the theory has no physical solution (see :mod:`granvisc.status`):
         raise :class:`granvisc.status.NoPhysicalSolution`, or return NaN there
@@ -111,7 +114,7 @@ def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: b
     True
     >>> r = gv.shear_viscosity(mix, sonine="auto")
     >>> int(r.sonine), bool(r.truncation_error <= 1e-4)
-    (4, True)
+    (5, True)
     """
     req = _request.make_request(mixture, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol,
                                 engine=engine, on_failure=on_failure, state=state)
