@@ -300,7 +300,7 @@ def test_cli_sweep_spec_sonine(tmp_path, capsys):
     assert "[theory] sonine" in capsys.readouterr().err
 
 
-# ------------------------------------------------------------------ the two engines of the order-N solve
+# ------------------------------------------------------------------ the two engines of the order-N solve (one source)
 def test_compiled_and_numpy_engines_agree():
     rng = np.random.default_rng(7)
     n = 80  # above the python engine's 64 points: "auto" compiles
@@ -315,8 +315,8 @@ def test_compiled_and_numpy_engines_agree():
         np.testing.assert_array_equal(a.sonine, b.sonine)
         np.testing.assert_array_equal(a.status, b.status)
         for k in ("eta", "eta_kinetic", "eta_kinetic_species", "eta_collisional", "pressure"):
-            # tau^pq compiled vs NumPy: the high-order elements cancel (book/sonine.md: <= 2e-9 per element),
-            # eta to ~1e-12 (measured 2e-12); elimination vs LAPACK: rounding
+            # one source (granvisc._sonine_kernel) plain and compiled: compiled x**k vs libm pow, amplified
+            # by the cancelling high-order tau^pq (book/sonine.md): measured 1e-14 (3.4e-13 for disks, N = 6)
             np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-10, equal_nan=True)
         if sonine != 1:
             np.testing.assert_allclose(a.truncation_error, b.truncation_error, rtol=1e-5, atol=1e-12, equal_nan=True)

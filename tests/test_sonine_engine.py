@@ -46,9 +46,10 @@ def test_plain_and_compiled_engines_run_one_source(dim):
         np.testing.assert_array_equal(a.sonine, b.sonine)
         np.testing.assert_array_equal(a.status, b.status)
         for k in ("eta", "eta_kinetic", "eta_collisional", "pressure"):
-            # one algorithm, the same operations; compiled x**k (repeated products) vs libm pow and the
-            # generated numpy-sqrt expressions leave a few ulps: measured <= 4e-16
-            np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-14, equal_nan=True)
+            # one algorithm, the same operations; compiled x**k (repeated products) vs libm pow leaves an
+            # ulp in a pair core, which the cancelling high-order tau^pq (book/sonine.md) amplify: measured
+            # <= 1e-14 (d = 3), 3.4e-13 (d = 2, N = 6) on 80 points
+            np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-12, equal_nan=True)
 
 
 def test_the_d2_twin_has_names_of_its_own():
