@@ -130,8 +130,8 @@ def _moments(b_i, b_j, mu_ji, alpha, K, E):
     return W[:, cols]
 
 
-def _safe_solve(A, r):
-    """Stacked solves A x = r, shape (P, k, k) and (P, k): the one linear solver of the Sonine-order code
+def _safe_solve(A, r, dim):
+    """Stacked solves A x = r, shape (P, k, k) and (P, k), of dimension ``dim``'s engine: the one linear solver of the Sonine-order code
     (:func:`granvisc._sonine_kernel.solve_linear`, plain Python or compiled by the number of points as
     ``engine="auto"``); NaN where a matrix is not finite or singular by its rule (never raised)."""
     A = np.ascontiguousarray(A, dtype=float)
@@ -140,10 +140,10 @@ def _safe_solve(A, r):
     P = r.shape[0]
     if P == 0 or r.shape[-1] == 0:
         return x
-    eng = _engine.choose("auto", P, 2)
+    eng = _engine.choose("auto", P, 2)  # by the number of points, as for binary points (k x k: small systems)
     nchunks = max(1, min(P, 8 * (os.cpu_count() or 1))) if eng == "numba" else 1
     with np.errstate(all="ignore"):  # the plain-Python engine: IEEE results, as compiled (error_model numpy)
-        _engine.sonine_kernel(eng, 3).solve_stack(A, r, x, nchunks)  # (no dimension-dependent part)
+        _engine.sonine_kernel(eng, dim).solve_stack(A, r, x, nchunks)  # (the solver is the same in every d)
     return x
 
 
@@ -195,7 +195,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, dim, linear=True):
             A[:, i, kk] = Ll[:, i, k - 1] + k * Mm[k, 0] * Zl[:, i]
             A[:, i, kk, i, :] += k * Z0[:, i, None] * Mm[k, 2:K + 1][None, :]
             r[:, i, kk] = -(L0[:, i, k - 1] + k * Z0[:, i] * Mm[k, 0])
-    a = _safe_solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk)).reshape(P, s, nk)
+    a = _safe_solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk), dim).reshape(P, s, nk)
     zeta = Z0 + np.einsum("pilm,plm->pi", Zl, a)
     if linear:
         return gamma, a, zeta
@@ -227,7 +227,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, dim, linear=True):
             d = np.zeros(s * nk)
             d[c] = h
             J[:, :, c] = (residual(a + d.reshape(s, nk))[0] - residual(a - d.reshape(s, nk))[0]) / (2 * h)
-        step = _safe_solve(J, -R).reshape(P, s, nk)
+        step = _safe_solve(J, -R, dim).reshape(P, s, nk)
         a = a + step
         if np.all(~np.isfinite(step) | (np.abs(step) <= QUAD_STEP_ATOL + QUAD_STEP_RTOL * np.abs(a))):
             break
@@ -260,7 +260,7 @@ def _kstate_root(m, x, w, alpha, logt, K, ok, dim, maxiter=None, linear=True):
             lt[:, k] += h
             _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, dim, linear)
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
-        step = _safe_solve(J, -F)
+        step = _safe_solve(J, -F, dim)
         fine = np.all(np.isfinite(step), axis=1)
         step = np.where(np.isfinite(step), np.clip(step, -KSTATE_MAX_STEP, KSTATE_MAX_STEP), 0.0)
         logt[:, :-1] += np.where(converged[:, None], 0.0, step)
