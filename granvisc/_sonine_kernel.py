@@ -42,7 +42,10 @@ prange = range
 DIM = 3
 
 #: Numba options beyond the library's defaults (granvisc._engine), by function
-NUMBA_FUNCTION_OPTIONS = {"solve_orders_many": {"parallel": True}, "solve_stack": {"parallel": True}}
+NUMBA_FUNCTION_OPTIONS = {"solve_orders_many": {"parallel": True}, "solve_stack": {"parallel": True},
+                          **{name: {"inline": "always"} for name in (
+                              "solve_orders_point", "order_n", "solve_linear", "converged", "collision_matrix",
+                              "right_hand_side", "transfer_terms", "leading_block_cumulants")}}
 
 #: A pivot of the row-equilibrated matrix below this fraction of the largest entry of its column
 #: makes the system singular (status bit SINGULAR, outputs NaN).  The test is invariant under row
