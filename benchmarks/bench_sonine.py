@@ -45,6 +45,7 @@ import numpy as np
 import granvisc as gv
 from granvisc import sonine as GS
 from granvisc import status as gst
+from runkit.files import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -216,8 +217,7 @@ def main():
     )
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
-        with open(a.json, "w") as f:
-            json.dump(figures, f, indent=2)
+        atomic_write_text(a.json, json.dumps(figures, indent=2))
         print(f"wrote {a.json}")
 
 
