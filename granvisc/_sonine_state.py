@@ -10,75 +10,79 @@ collision moments of ``granvisc/_generated/sonine_enskog.py`` (derived in
 from __future__ import annotations
 
 import importlib
-import inspect
+import os
 import types
-from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import _engine
 from . import status as _st
+from ._first_sonine import LEVEL, kernel_result
 from ._generated import sonine_enskog as _E
-from .mixture import Mixture, unit_ball_volume
-from .request import make_request, parse_cumulants
-from .viscosity import Result, _check_state_mixture, homogeneous_state
+from .dimensions import dimension_facts
+from .mixture import Mixture
+from .request import Request, check_state_mixture, make_request, parse_cumulants
+from .result import Result
+from .states import SonineState
 
 #: largest Sonine coefficient a_K of the homogeneous state (cumulants=K)
 KMAX = _E.KMAX
 #: largest K of the products-kept variant (homogeneous_state_sonine(..., linear=False))
 QMAX = _E.QMAX
 
-#: module suffix of the generated code of each dimension (``sonine.py`` / ``sonine_d2.py``, ...)
-_SUFFIX = {3: "", 2: "_d2"}
+# ------------------------------------------------------------------ iteration limits and tolerances
+#: Newton iterations in ln(T_i/T_s) of the K >= 3 state: it starts at the K = 2 root, a_3..a_K move
+#: ln(T_i/T_s) by ~1e-2, and from there Newton converges in 4-8 steps (quadratically); 50 leaves room
+#: for the damped start of strongly dissipative points without looping long where there is no root.
+KSTATE_MAXITER = 50
+#: forward-difference step of the Jacobian in ln(T_i/T_s): ~sqrt(eps) = 1.5e-8 balances truncation
+#: (~h) and rounding (~eps/h) of a one-sided difference; 1e-7 (the Jacobian only steers Newton, its
+#: ~1e-8 relative error slows nothing measurable)
+KSTATE_FD_STEP = 1e-7
+#: largest Newton step in ln(T_i/T_s) (a factor e^0.5 = 1.65 in a temperature ratio): keeps the
+#: iteration inside the physical branch where the first steps overshoot
+KSTATE_MAX_STEP = 0.5
+#: converged when the last step is below this in ln(T_i/T_s): ~500 eps, what rounding of the
+#: finite-difference Newton step leaves at the root
+KSTATE_STEP_TOL = 1e-13
+#: ... and the cooling-rate mismatch max|zeta_i - zeta_s| below this fraction of the frequency scale
+#: sqrt(sum w / min m): far above rounding (~1e-15 of it), far below any physical difference
+KSTATE_RESIDUAL_TOL = 1e-9
+#: Newton iterations of the products-kept variant (quadratic in a at fixed gamma, started at the
+#: linear solution): exact central differences make it converge in 3-5; 30 is a generous cap
+QUAD_MAXITER = 30
+#: central-difference step in a_{i,m} of that Jacobian: the residual is quadratic in a, so central
+#: differences are exact up to rounding (~eps |R| / h); 1e-4 keeps that below 1e-12 for |a| <= 1
+QUAD_FD_STEP = 1e-4
+#: that Newton stops when every step is below QUAD_STEP_ATOL + QUAD_STEP_RTOL |a|: a few hundred eps
+#: relative (what the rounding of the quadratic residual leaves), and an absolute floor for a ~ 0
+QUAD_STEP_RTOL = 1e-13
+QUAD_STEP_ATOL = 1e-15
+
 _GEN = {}
-
-
-def _vectorized(P, name):
-    """The scalar generated module ``P`` (``from math import pi, sqrt``) executed with NumPy's sqrt.
-
-    The same generated expressions, vectorized over points, with the same operations in the same
-    order (so the same numbers, to rounding of the ufunc vs. libm sqrt).
-    """
-    src = inspect.getsource(P)
-    head = "from math import pi, sqrt"
-    if src.count(head) != 1:  # pragma: no cover - the generated header changed
-        raise RuntimeError(f"{P.__name__}: unexpected imports; cannot vectorize it")
-    mod = types.ModuleType(name)
-    exec(compile(src.replace(head, "from numpy import pi, sqrt"), P.__file__, "exec"), mod.__dict__)
-    return mod
 
 
 def _generated(dim: int):
     """The generated modules of dimension ``dim`` (3: spheres, 2: disks), as a namespace.
 
-    Attributes ``S`` (sonine[_d2]), ``E`` (sonine_enskog[_d2]), ``P`` (pairs[_d2]), ``PV`` (``P``
-    vectorized over points, :func:`_vectorized`) and ``dim``.  The d = 2 modules have the same
+    Attributes ``S`` (sonine[_d2]), ``E`` (sonine_enskog[_d2]), ``P`` (pairs[_d2]) and ``dim``.  The d = 2 modules have the same
     function names, argument lists and OUTPUTS as the d = 3 ones (only sigma^2 -> sigma^(d-1),
     sigma^3 -> sigma^d in the prefactors left out), so every caller indexes them the same way.
     """
     dim = int(dim)
     if dim not in _GEN:
-        if dim not in _SUFFIX:
-            raise ValueError(f"no generated Sonine-order code for dimension {dim!r} (one of {sorted(_SUFFIX)})")
-        suf = _SUFFIX[dim]
-        S = importlib.import_module("granvisc._generated.sonine" + suf)
-        E = importlib.import_module("granvisc._generated.sonine_enskog" + suf)
-        P = importlib.import_module("granvisc._generated.pairs" + suf)
+        facts = dimension_facts(dim)
+        S = importlib.import_module(facts.module("sonine"))
+        E = importlib.import_module(facts.module("sonine_enskog"))
+        P = importlib.import_module(facts.module("pairs"))
         if (S.NMAX, E.KMAX, E.QMAX) != (_E.NMAX, KMAX, QMAX):  # pragma: no cover - regenerated inconsistently
             raise RuntimeError(f"generated code of dimension {dim}: NMAX, KMAX, QMAX differ from d = 3's")
-        _GEN[dim] = types.SimpleNamespace(dim=dim, S=S, E=E, P=P,
-                                          PV=_vectorized(P, "granvisc._generated._pairs" + suf + "_numpy"))
+        _GEN[dim] = types.SimpleNamespace(dim=dim, S=S, E=E, P=P)
     return _GEN[dim]
 
 
-def _dimension(mix) -> int:
-    """The mixture's dimension (3 for objects without one)."""
-    return int(getattr(mix, "dimension", 3))
-
-
-def _collision_weight(x, sig, chi, dim=3):
+def _collision_weight(x, sig, chi, dim):
     """:math:`n_j\\sigma_{ij}^{d-1}\\chi_{ij}` per unit n, shape (P, s, s) (3-d: the sigma_ij^2 of (35), (46))."""
-    if dim == 3:
-        return x[:, None, :] * sig**2 * chi
     return x[:, None, :] * sig ** (dim - 1) * chi
 
 
@@ -92,21 +96,20 @@ def _flat(mix):
             f(mix.alpha_ij, (N, s, s)), f(mix.phi, (N,)))
 
 
-def _nu_ref(m, d, ref, dim=3):
+def _nu_ref(m, d, ref, dim):
     """The unit frequency per unit n, :math:`\\sqrt\\pi\\sigma_{12}^{d-1}v_0` at T = 1 ((61); 3-d: sigma_12^2)."""
     a, b = ref
     sig = 0.5 * (d[:, a] + d[:, b])
     v0 = np.sqrt(2.0 * (1.0 / m[:, a] + 1.0 / m[:, b]))
-    if dim == 3:
-        return np.sqrt(np.pi) * sig * sig * v0
-    return np.sqrt(np.pi) * sig ** (dim - 1) * v0
+    nu = np.sqrt(np.pi)
+    for _ in range(dim - 1):  # sigma_12^(d-1), multiplied in as sqrt(pi) sigma sigma v0 (d = 3) always was
+        nu = nu * sig
+    return nu * v0
 
 
-def _density(x, d, phi, dim=3):
+def _density(x, d, phi, dim):
     """Number density n at phi = v_d n sum_i x_i sigma_i^d (v_3 = pi/6, v_2 = pi/4; diameters in their own units)."""
-    if dim == 3:
-        return phi / (np.pi / 6.0 * np.sum(x * d**3, axis=1))
-    return phi / (unit_ball_volume(dim) * np.sum(x * d**dim, axis=1))
+    return phi / (dimension_facts(dim).ball_volume * np.sum(x * d**dim, axis=1))
 
 
 def _order_of(cumulants):
@@ -116,32 +119,10 @@ def _order_of(cumulants):
 
 
 # ------------------------------------------------------------------ stage 4: homogeneous state with a_2..a_K
-@dataclass
-class SonineState:
-    """Homogeneous state (35) with Sonine coefficients a_{i,2}..a_{i,K} (:func:`homogeneous_state_sonine`).
-
-    Attributes
-    ----------
-    gamma : (..., s) temperature ratios T_i/T; a : (..., s, K - 1) a_{i,2}..a_{i,K} (empty for K = 0);
-    c : (..., s) c_i = 2 a_{i,2} of (43); zeta : (...) zeta* = zeta^(0)/nu; status : (...) int;
-    K : the order; mixture : the mixture; linear : the convention (see ``_kstate_eval``).
-    """
-
-    gamma: np.ndarray
-    a: np.ndarray
-    c: np.ndarray
-    zeta: np.ndarray
-    status: np.ndarray
-    K: int
-    mixture: Mixture | None = field(default=None, repr=False)
-    #: ``False``: the products-kept variant (``homogeneous_state_sonine(..., linear=False)``)
-    linear: bool = True
-
-
-def _moments(b_i, b_j, mu_ji, alpha, K, E=_E):
+def _moments(b_i, b_j, mu_ji, alpha, K, E):
     """(K, 2K - 1, P) collision moments of moments_sonine, cut to a_2..a_K (KMAX layout -> K layout).
 
-    ``E``: the generated sonine_enskog module of the dimension (default d = 3).
+    ``E``: the generated sonine_enskog module of the dimension.
     """
     t = np.array(np.broadcast_arrays(*E.moments_sonine(b_i, b_j, mu_ji, alpha)), dtype=float)
     W = t.reshape((KMAX, 2 * KMAX - 1) + t.shape[1:])[:K]
@@ -149,23 +130,24 @@ def _moments(b_i, b_j, mu_ji, alpha, K, E=_E):
     return W[:, cols]
 
 
-def _safe_solve(A, r):
-    """Stacked solves A x = r; NaN where a matrix is not finite or singular (instead of LinAlgError)."""
+def _safe_solve(A, r, dim):
+    """Stacked solves A x = r, shape (P, k, k) and (P, k), of dimension ``dim``'s engine: the one linear solver of the Sonine-order code
+    (:func:`granvisc._sonine_kernel.solve_linear`, plain Python or compiled by the number of points as
+    ``engine="auto"``); NaN where a matrix is not finite or singular by its rule (never raised)."""
+    A = np.ascontiguousarray(A, dtype=float)
+    r = np.ascontiguousarray(r, dtype=float)
     x = np.full(r.shape, np.nan)
-    fine = np.all(np.isfinite(A), axis=(-2, -1)) & np.all(np.isfinite(r), axis=-1)
-    if np.any(fine):
-        try:
-            x[fine] = np.linalg.solve(A[fine], r[fine][..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            for p in np.flatnonzero(fine):
-                try:
-                    x[p] = np.linalg.solve(A[p], r[p])
-                except np.linalg.LinAlgError:
-                    pass
+    P = r.shape[0]
+    if P == 0 or r.shape[-1] == 0:
+        return x
+    eng = _engine.choose("auto", P, 2)  # by the number of points, as for binary points (k x k: small systems)
+    nchunks = max(1, min(P, 8 * (os.cpu_count() or 1))) if eng == "numba" else 1
+    with np.errstate(all="ignore"):  # the plain-Python engine: IEEE results, as compiled (error_model numpy)
+        _engine.sonine_kernel(eng, dim).solve_stack(A, r, x, nchunks)  # (the solver is the same in every d)
     return x
 
 
-def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
+def _kstate_eval(m, x, w, alpha, logt, K, dim, linear=True):
     """Temperature ratios, a_{i,m} and partial cooling rates at the given ln(T_i/T_s), per unit density.
 
     The moment equations (35) times (b_iV^2)^k, k = 1..K (derivations/sonine_enskog.py):
@@ -213,7 +195,7 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
             A[:, i, kk] = Ll[:, i, k - 1] + k * Mm[k, 0] * Zl[:, i]
             A[:, i, kk, i, :] += k * Z0[:, i, None] * Mm[k, 2:K + 1][None, :]
             r[:, i, kk] = -(L0[:, i, k - 1] + k * Z0[:, i] * Mm[k, 0])
-    a = _safe_solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk)).reshape(P, s, nk)
+    a = _safe_solve(A.reshape(P, s * nk, s * nk), r.reshape(P, s * nk), dim).reshape(P, s, nk)
     zeta = Z0 + np.einsum("pilm,plm->pi", Zl, a)
     if linear:
         return gamma, a, zeta
@@ -237,57 +219,60 @@ def _kstate_eval(m, x, w, alpha, logt, K, linear=True, dim=3):
                       for k in range(2, K + 1)], axis=-1)
         return R.reshape(P, s * nk), z
 
-    h = 1e-4
-    for _ in range(30):
+    h = QUAD_FD_STEP
+    for _ in range(QUAD_MAXITER):
         R, _ = residual(a)
         J = np.empty((P, s * nk, s * nk))
         for c in range(s * nk):
             d = np.zeros(s * nk)
             d[c] = h
             J[:, :, c] = (residual(a + d.reshape(s, nk))[0] - residual(a - d.reshape(s, nk))[0]) / (2 * h)
-        step = _safe_solve(J, -R).reshape(P, s, nk)
+        step = _safe_solve(J, -R, dim).reshape(P, s, nk)
         a = a + step
-        if np.all(~np.isfinite(step) | (np.abs(step) <= 1e-15 + 1e-13 * np.abs(a))):
+        if np.all(~np.isfinite(step) | (np.abs(step) <= QUAD_STEP_ATOL + QUAD_STEP_RTOL * np.abs(a))):
             break
     _, zeta = residual(a)
     return gamma, a, zeta
 
 
-def _kstate_root(m, x, w, alpha, logt, K, ok, maxiter=50, linear=True, dim=3):
-    """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <= 0.5).
+def _kstate_root(m, x, w, alpha, logt, K, ok, dim, maxiter=None, linear=True):
+    """Newton in ln(T_i/T_s) for zeta_1 = ... = zeta_s at order K (finite-difference Jacobian, steps <=
+    :data:`KSTATE_MAX_STEP`), at most ``maxiter`` (default :data:`KSTATE_MAXITER`) iterations.
 
-    Returns (logt, converged); converged: the last step below 1e-13 and the residual below 1e-9 of the
-    frequency scale sqrt(sum w / min m).  One species: nothing to solve.
+    Returns (logt, converged); converged: the last step below :data:`KSTATE_STEP_TOL` and the residual
+    below :data:`KSTATE_RESIDUAL_TOL` of the frequency scale sqrt(sum w / min m).  One species: nothing
+    to solve.
     """
+    maxiter = KSTATE_MAXITER if maxiter is None else maxiter
     P, s = m.shape
     logt = np.array(logt, dtype=float, copy=True)
     if s == 1:
         return logt, np.ones(P, dtype=bool)
     nu = np.sqrt(np.sum(w, axis=(1, 2)) / np.min(m, axis=1))
     converged = np.zeros(P, dtype=bool)
-    h = 1e-7
+    h = KSTATE_FD_STEP
     for _ in range(maxiter):
-        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
+        _, _, z = _kstate_eval(m, x, w, alpha, logt, K, dim, linear)
         F = z[:, :-1] - z[:, -1:]
         J = np.empty((P, s - 1, s - 1))
         for k in range(s - 1):
             lt = logt.copy()
             lt[:, k] += h
-            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, linear, dim)
+            _, _, zh = _kstate_eval(m, x, w, alpha, lt, K, dim, linear)
             J[:, :, k] = ((zh[:, :-1] - zh[:, -1:]) - F) / h
-        step = _safe_solve(J, -F)
+        step = _safe_solve(J, -F, dim)
         fine = np.all(np.isfinite(step), axis=1)
-        step = np.where(np.isfinite(step), np.clip(step, -0.5, 0.5), 0.0)
+        step = np.where(np.isfinite(step), np.clip(step, -KSTATE_MAX_STEP, KSTATE_MAX_STEP), 0.0)
         logt[:, :-1] += np.where(converged[:, None], 0.0, step)
-        converged |= fine & (np.max(np.abs(step), axis=1) < 1e-13)
+        converged |= fine & (np.max(np.abs(step), axis=1) < KSTATE_STEP_TOL)
         if np.all(converged | ~ok):
             break
-    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
-    return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= 1e-9 * nu)
+    _, _, z = _kstate_eval(m, x, w, alpha, logt, K, dim, linear)
+    return logt, converged & (np.max(np.abs(z[:, :-1] - z[:, -1:]), axis=1) <= KSTATE_RESIDUAL_TOL * nu)
 
 
 def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = "raise", engine: str = "auto",
-                             maxiter: int = 50, linear: bool = True) -> SonineState:
+                             maxiter: int = KSTATE_MAXITER, linear: bool = True) -> SonineState:
     """Homogeneous state with Sonine coefficients a_{i,2}..a_{i,K}.
 
     K = 0 (Maxwellian) and K = 2 are the library's state (:func:`granvisc.homogeneous_state`, cumulants
@@ -299,7 +284,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     library's state (which is linear), so it is solved here as well.
     """
     K = make_request(mixture, cumulants=K, engine=engine, on_failure=on_failure).cumulants
-    base = homogeneous_state(mixture, cumulants=K >= 2, engine=engine, on_failure=on_failure)
+    base = kernel_result(mixture, "driven", K >= 2, LEVEL["homogeneous"], engine, on_failure)
     m, x, d, chi, alpha, phi = _flat(mixture)
     P, s = m.shape
     shape = mixture.shape
@@ -307,7 +292,7 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
         a = (np.asarray(base.c)[..., None] / 2.0) if K == 2 else np.zeros(shape + (s, 0))
         return SonineState(gamma=base.gamma, a=a, c=np.asarray(base.c), zeta=base.zeta, status=base.status, K=K,
                            mixture=mixture)
-    dim = _dimension(mixture)
+    dim = mixture.dimension
     sig = 0.5 * (d[:, :, None] + d[:, None, :])
     w = _collision_weight(x, sig, chi, dim)
     g0 = np.reshape(base.gamma, (P, s)).astype(float)
@@ -315,8 +300,8 @@ def homogeneous_state_sonine(mixture: Mixture, K: int = 3, *, on_failure: str = 
     ok = np.all(np.isfinite(g0) & (g0 > 0), axis=1)
     logt = np.where(ok[:, None], np.log(np.where(ok[:, None], g0, 1.0)), 0.0)
     logt = logt - logt[:, -1:]
-    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, maxiter, linear, dim)
-    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, linear, dim)
+    logt, converged = _kstate_root(m, x, w, alpha, logt, K, ok, dim, maxiter, linear)
+    gamma, a, z = _kstate_eval(m, x, w, alpha, logt, K, dim, linear)
     zeta = np.sum(x * gamma * z, axis=1) / _nu_ref(m, d, mixture.reference, dim)
     good = ok & converged & np.all(np.isfinite(a), axis=(1, 2))
     status = np.where(ok & ~good, status | _st.NO_CONVERGENCE, status)
@@ -344,7 +329,7 @@ def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
     if isinstance(state, SonineState):
         if state.K != K:
             raise ValueError(f"state has K = {state.K}; this call has cumulants of order K = {K}")
-        _check_state_mixture(state, mixture)
+        check_state_mixture(state, mixture)
         return state
     if isinstance(state, Result):
         want = K if K > 2 else (K == 2)
@@ -352,7 +337,7 @@ def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
         if isinstance(got, (bool, np.bool_)) != isinstance(want, bool) or got != want:
             raise ValueError(f"state was computed with cumulants={state.cumulants!r}; this call has cumulants of "
                              f"order K = {K} (pass homogeneous_state(mixture, cumulants={want!r}))")
-        _check_state_mixture(state, mixture)
+        check_state_mixture(state, mixture)
         s = mixture.s
         if K >= 2:  # a Result carries c_i = 2 a_{i,2} only; a_{i,3..K} enter the viscosity only through gamma, zeta
             a = np.full(mixture.shape + (s, K - 1), np.nan)
@@ -364,12 +349,11 @@ def _state_for(mixture, K, state, engine="auto", on_failure="raise"):
     raise TypeError(f"state must be a granvisc Result or a SonineState; got {type(state).__name__}")
 
 
-def homogeneous_result(mixture: Mixture, K: int, *, engine: str = "auto", on_failure: str = "raise") -> Result:
-    """:func:`homogeneous_state_sonine` packaged as a :class:`granvisc.Result` (``cumulants=K``; viscosities NaN).
-
-    What :func:`granvisc.homogeneous_state` returns for an integer ``cumulants`` K >= 3.
-    """
-    st = homogeneous_state_sonine(mixture, K, engine=engine, on_failure=on_failure)
+def homogeneous_result(req: Request) -> Result:
+    """:func:`homogeneous_state_sonine` of a request packaged as a :class:`granvisc.Result` (``cumulants=K``;
+    viscosities NaN): what :func:`granvisc.homogeneous_state` returns for an integer ``cumulants`` K >= 3."""
+    mixture, K = req.mixture, req.cumulants
+    st = homogeneous_state_sonine(mixture, K, engine=req.engine, on_failure=req.on_failure)
     nan = np.full(np.shape(st.status), np.nan)
     return Result(eta=nan, eta_kinetic=nan, eta_kinetic_species=np.full(np.shape(st.gamma), np.nan),
                   eta_collisional=nan, gamma=st.gamma, c=st.c, zeta=st.zeta, pressure=nan, status=st.status,

@@ -92,17 +92,20 @@ def test_fixed_order_truncation_error_is_the_change_from_the_order_before():
 
 # ------------------------------------------------------------------ auto
 @pytest.mark.parametrize("rtol", [1e-3, 1e-4, 1e-5])
-def test_auto_picks_the_smallest_converged_order(rtol):
+def test_auto_stops_at_the_first_of_two_successive_changes_within_rtol(rtol):
+    """The stop of sonine="auto": the smallest order n >= 3 whose changes from n - 1 and from n - 2 to n - 1
+    are both within rtol; the stated error is the larger of the two (granvisc._sonine_kernel.converged)."""
     mix = _batch()
     seq = np.array([gv.shear_viscosity(mix, sonine=n).eta for n in range(1, GS.NMAX + 1)])
     r = gv.shear_viscosity(mix, sonine="auto", rtol=rtol)
     for p in range(mix.size):
         change = np.abs(np.diff(seq[:, p])) / np.abs(seq[1:, p])  # change[n - 2]: order n against n - 1
-        conv = np.flatnonzero(change <= rtol)
-        want = int(conv[0]) + 2 if conv.size else GS.NMAX
+        two = np.maximum(change[1:], change[:-1])  # two[n - 3]: the last two changes at order n
+        conv = np.flatnonzero(two <= rtol)
+        want = int(conv[0]) + 3 if conv.size else GS.NMAX
         assert int(r.sonine[p]) == want
         assert r.eta[p] == pytest.approx(seq[want - 1, p], rel=1e-13)  # the same order-N solve, other batch
-        assert r.truncation_error[p] == pytest.approx(change[want - 2], rel=1e-8)
+        assert r.truncation_error[p] == pytest.approx(two[want - 3], rel=1e-8)  # a difference: ~1e-16/1e-8
         assert bool(r.status[p] & gst.SONINE_UNCONVERGED) == (conv.size == 0)
         if conv.size:
             assert r.truncation_error[p] <= rtol
@@ -297,7 +300,7 @@ def test_cli_sweep_spec_sonine_auto_converges_and_a_bad_value_is_named(tmp_path,
     assert "[theory] sonine" in capsys.readouterr().err
 
 
-# ------------------------------------------------------------------ the two engines of the order-N solve
+# ------------------------------------------------------------------ the two engines of the order-N solve (one source)
 def test_compiled_and_numpy_engines_agree():
     rng = np.random.default_rng(7)
     n = 80  # above the python engine's 64 points: "auto" compiles
@@ -312,8 +315,8 @@ def test_compiled_and_numpy_engines_agree():
         np.testing.assert_array_equal(a.sonine, b.sonine)
         np.testing.assert_array_equal(a.status, b.status)
         for k in ("eta", "eta_kinetic", "eta_kinetic_species", "eta_collisional", "pressure"):
-            # tau^pq compiled vs NumPy: the high-order elements cancel (book/sonine.md: <= 2e-9 per element),
-            # eta to ~1e-12 (measured 2e-12); elimination vs LAPACK: rounding
+            # one source (granvisc._sonine_kernel) plain and compiled: compiled x**k vs libm pow, amplified
+            # by the cancelling high-order tau^pq (book/sonine.md): measured 1e-14 (3.4e-13 for disks, N = 6)
             np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=1e-10, equal_nan=True)
         if sonine != 1:
             np.testing.assert_allclose(a.truncation_error, b.truncation_error, rtol=1e-5, atol=1e-12, equal_nan=True)
