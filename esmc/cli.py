@@ -174,7 +174,11 @@ def _sweep_parser(sub):
                    help=f"most steps (duration / time step) a point may plan (default {_sci(MAX_STEPS)})")
     s.add_argument("--no-theory", action="store_true", help="no theory columns")
     r = w.add_argument_group("output and where it runs")
-    r.add_argument("--out", default=None, help=f"output CSV (default {SWEEP_OUT})")
+    r.add_argument("--out", default=None, help=f"output table: a .parquet name writes Parquet, any other CSV "
+                   f"(default {SWEEP_OUT})")
+    r.add_argument("--overwrite", action="store_true",
+                   help="replace an existing --out that is not this same sweep's table (without it, such a file is "
+                   "refused before anything runs; a rerun of the same sweep replaces its own table)")
     r.add_argument("--results", default=None, help=f"folder of per-block results (default: OUT{RESULTS_SUFFIX}; kept)")
     r.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="run on this Dask scheduler")
@@ -193,7 +197,9 @@ def _positive_or_none(value, flag):
 def sweep(args) -> int:
     from pathlib import Path
 
-    from ._io import OutputError, OutputLock, check_writable
+    from runkit import outputs as _outputs
+
+    from ._io import OutputLock, check_writable
     from .defaults import RESULTS_SUFFIX, SWEEP_OUT, SWEEP_SEED
     from .sweep import (DEFAULT_SETTINGS, ResultStore, SpecError, assemble, load_spec, plan_sweep, run_plan,
                         settings_from_spec, spec_points, write_table)
@@ -221,31 +227,28 @@ def sweep(args) -> int:
     results = Path(args.results or run_opts.get("results", str(out) + RESULTS_SUFFIX))
 
     plan = plan_sweep(points, settings, seed=seed, replicas_per_task=per_task, max_steps=args.max_steps)
-    # every output is checked before anything runs
+    # every output is checked before anything runs (runkit.outputs): an existing file that is not this same
+    # sweep's table is refused without --overwrite; a bad path is one line
+    key = _outputs.request_key({"command": "esmc sweep", "points": [p[0] for p in plan.points], "seed": seed,
+                                "theory": bool(theory)})
+    _outputs.plan([_outputs.Output(out, "--out", table=True), _outputs.Output(results, "--results", "folder")],
+                  key=key, overwrite=args.overwrite)
     check_writable(out, "--out")
-    try:
-        import pyarrow  # noqa: F401 - write_table also writes Parquet then
-
-        check_writable(out.with_suffix(".parquet"), "--out (its .parquet)")
-    except ImportError:
-        pass
-    if results.exists() and not results.is_dir():
-        raise OutputError(f"--results {results} is not a directory")
     check_writable(results / "probe", "--results", create_dirs=True)
-    if results.resolve() == out.resolve():
-        raise OutputError(f"--out and --results are the same path ({out})")
+    command = _outputs.command_line("esmc", sys.argv[1:] if _STATE.get("argv") is None else _STATE["argv"])
+    on_disk = _outputs.OnDisk(command, results=results, blocks=lambda: plan.blocks_done(ResultStore(results)),
+                              total=len(plan.tasks), unit="replica blocks")
     with OutputLock(out, "--out"):
         store = ResultStore(results)
         try:
             stats = run_plan(plan, store, workers=workers, scheduler=args.scheduler or run_opts.get("scheduler"),
                              dask_local=dask_local, progress=args.progress)
+            table, _ = assemble(plan.points, store, sweep_seed=seed, theory=theory)
+            files = write_table(table, out, key=key)
+            on_disk.tables = list(files)
         except KeyboardInterrupt as exc:
-            kind = _kind(exc)
-            print(f"esmc: {kind}; {plan.blocks_done(store)} of {len(plan.tasks)} replica blocks are kept in {results}: "
-                  "rerun the same command to compute only the missing ones", file=sys.stderr)
+            print(f"esmc: {on_disk.message(_kind(exc))}", file=sys.stderr)
             return _exit_code(exc)
-        table, _ = assemble(plan.points, store, sweep_seed=seed, theory=theory)
-        files = write_table(table, out)
     print(f"wrote {len(plan.points)} points to " + " and ".join(str(f) for f in files)
           + f"; {stats.computed} replica blocks computed, {stats.reused} reused (results in {results}), "
             f"{stats.backend}, {stats.wall_seconds:.1f} s")
@@ -389,6 +392,11 @@ def run(args) -> int:
     ckpt = _checkpoint_path(args, kwargs, mix)  # also validates every run parameter, before anything is written
     _STATE["checkpoint"] = ckpt
     # every output is checked before the simulation: an unwritable one is an error now, not after the run
+    from runkit.outputs import check_path  # symlink loops, dangling links, folders for files: one line each
+
+    for path, flag in ((args.out, "--out"), (ckpt, "--checkpoint")):
+        if path is not None:
+            check_path(path, flag)
     if args.out is not None:
         check_writable(args.out, "--out")
         if os.path.abspath(args.out) == os.path.abspath(ckpt):
@@ -464,6 +472,7 @@ def main(argv=None) -> int:
         with _sigterm_as_keyboard_interrupt():
             parser = build_parser()
             args = parser.parse_args(argv)
+            _STATE["argv"] = sys.argv[1:] if argv is None else list(argv)
             with warnings.catch_warnings():
                 warnings.simplefilter("default")
                 try:

@@ -15,14 +15,16 @@ import sys
 import numpy as np
 
 from runkit import files as _files
+from runkit import outputs as _outputs
 from runkit import signals as _signals
 
 from . import __version__
+from . import cost as _cost
 from . import defaults as _defaults
 from . import status as _st
 from .cli_args import add_mixture_args, mixture_kwargs
 from .mixture import Mixture
-from .sweep import DEFAULT_CHUNK
+from .sweep import DEFAULT_CHUNK, INSTALL_EXTRA as _INSTALL
 from .sweep import SHORTHAND as SWEEPABLE
 from .viscosity import SONINE_RTOL, THERMOSTATS, check_sonine, shear_viscosity
 
@@ -121,6 +123,7 @@ def _fmt(v):
 def cmd_viscosity(a) -> int:
     kw = mixture_kwargs(a, DEFAULTS)
     cumulants, sonine, rtol = _theory_kwargs(a)
+    _cost.check_viscosity(_cost.species_of(kw), sonine=sonine, cumulants=cumulants, what="--masses")  # before any allocation
     mix = Mixture(**kw)
     r = shear_viscosity(mix, thermostat=a.thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol)
     if a.json:
@@ -224,15 +227,17 @@ def cmd_sweep(a) -> int:
     run = spec.get("run", {})
     out = Path(a.out or spec.get("out", _defaults.SWEEP_OUT))
     results = Path(a.results or run.get("results", str(out) + _defaults.RESULTS_SUFFIX))
-    # every output checked before any work (a bad path is one line, not a traceback after the sweep)
-    if out.suffix.lower() == ".parquet":
-        raise _files.OutputError(f"--out {out}: give the CSV name; the .parquet file is written beside it")
-    _files.check_output_file(out, "--out")
-    _files.check_output_file(out.with_suffix(".parquet"), "--out (its .parquet)")
-    check_output_dir(results, "--results")
-    if _files.output_target(out).resolve() == (results.resolve() if results.exists() else results.absolute()):
-        raise _files.OutputError(f"--out {out} and --results {results} are the same path")
     base = _sweep_base(a, spec)
+    # every output checked before any work (runkit.outputs: a bad path, or an existing file that is not this
+    # request's own table, is one line; nothing is computed or half-written)
+    key = _outputs.request_key({"command": "granvisc sweep", "base": base, "grid": grid, "thermostat": thermostat,
+                                "cumulants": cumulants, "sonine": sonine, "rtol": rtol})
+    _outputs.plan([_outputs.Output(out, "--out", table=True), _outputs.Output(results, "--results", "folder")],
+                  key=key, overwrite=a.overwrite, install=_INSTALL)
+    check_output_dir(results, "--results")
+    _cost.check_sweep(base, grid, sonine=sonine, cumulants=cumulants, chunk=chunk)
+    a.on_disk.results = results
+    a.on_disk.blocks = lambda: len(ResultStore(results).keys())
     table, stats = theory_sweep(
         base, grid, thermostat=thermostat, cumulants=cumulants, sonine=sonine, rtol=rtol, chunk=chunk, results_dir=results,
         workers=a.workers if a.workers is not None else run.get("workers"),
@@ -241,9 +246,11 @@ def cmd_sweep(a) -> int:
         progress=None if a.progress is None else a.progress,
     )
     _signals.check_interrupt()
-    files = write_table(table, out)
+    files = write_table(table, out, key=key)
+    a.on_disk.tables = list(files)
     if not a.keep_results:
         ResultStore(results).discard(stats.keys)  # only this sweep's block files; never anything else
+        a.on_disk.blocks_removed = True
     ok = int(np.sum(table["status"] & _st.FATAL == 0))
     print(f"wrote {len(table['status'])} points ({ok} with a physical solution) to "
           + " and ".join(str(f) for f in files)
@@ -276,7 +283,11 @@ def build_parser():
     s.set_defaults(thermostat=None)
     s.add_argument("--param", type=_grid_spec, action="append", metavar="NAME=START:STOP:NUM",
                    help=f"swept parameter ({', '.join(SWEEPABLE)}), or NAME=v1,v2,...; repeat for a grid")
-    s.add_argument("--out", default=None, help=f"output CSV (written atomically; default {_defaults.SWEEP_OUT})")
+    s.add_argument("--out", default=None, help=f"output table (written atomically; a .parquet name writes Parquet, "
+                   f"any other CSV; default {_defaults.SWEEP_OUT})")
+    s.add_argument("--overwrite", action="store_true",
+                   help="replace an existing --out that is not this same sweep's table (without it, such a file is "
+                   "refused before any work; a rerun of the same sweep replaces its own table)")
     s.add_argument("--chunk", type=int, default=None, help=f"grid points per task (default {DEFAULT_CHUNK})")
     r = s.add_argument_group("where it runs")
     r.add_argument("--workers", type=int, default=None,
@@ -304,6 +315,7 @@ def main(argv=None) -> int:
         a = parser.parse_args(["viscosity"])
     from runkit.signals import Interrupted, deferred_signals, install_sigterm, restore_sigterm
 
+    a.on_disk = _outputs.OnDisk(_outputs.command_line("granvisc", argv))  # what is on disk, for an interrupt's message
     previous = install_sigterm()  # SIGTERM like Ctrl-C
     try:
         if a.command == "sweep":  # signals at safe points only: never half way through writing a file
@@ -324,9 +336,8 @@ def main(argv=None) -> int:
 
         term = isinstance(e, Interrupted) and e.signum == signal.SIGTERM
         what = "terminated (SIGTERM)" if term else "interrupted"
-        hint = ("; finished blocks are kept in the results folder: rerun the same command to resume"
-                if a.command == "sweep" else "")
-        print(f"granvisc: {what}{hint}", file=sys.stderr)
+        on_disk = getattr(a, "on_disk", None)
+        print(f"granvisc: {on_disk.message(what) if a.command == 'sweep' and on_disk else what}", file=sys.stderr)
         return 143 if term else 130
     except BrokenPipeError:  # e.g. `granvisc ... | head`
         _quiet_stdout()

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _engine
+from . import cost as _cost
 from . import fields as _f
 from . import status as _st
 from .defaults import CUMULANTS, SONINE, THERMOSTAT
@@ -337,6 +338,8 @@ def shear_viscosity(mixture: Mixture, thermostat: str = THERMOSTAT, cumulants: b
     (4, True)
     """
     sonine, rtol = check_sonine(sonine, rtol)
+    if isinstance(mixture, Mixture):  # the memory it needs, before any allocation (granvisc.cost)
+        _cost.check_viscosity(mixture.s, mixture.size, sonine=sonine, cumulants=cumulants, what="mixture")
     if sonine != 1 or _cumulant_order(cumulants):
         from . import sonine as _sonine  # lazy: granvisc.sonine imports granvisc.viscosity
 

@@ -1,7 +1,10 @@
-"""One tidy table (a dict of equal-length columns) as CSV, and Parquet where pyarrow is installed.
+"""One tidy table (a dict of equal-length columns) as CSV or Parquet: the suffix of its name picks the format.
 
-Both files are written atomically (:func:`runkit.files.atomic_write`); floats are
-written in their shortest round-trip form (``float(text) == value``).
+One file, written atomically (:func:`runkit.files.atomic_write`): a ``.parquet`` name is a
+Parquet table (pyarrow), any other name a CSV table, whose floats are written in their
+shortest round-trip form (``float(text) == value``).  No second file is written beside it.
+A table may carry the key of the request that wrote it (:mod:`runkit.outputs`): a rerun
+of the same request may replace it, nothing else may without ``--overwrite``.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from typing import Iterable
 import numpy as np
 
 from .files import OutputError, atomic_write
+from .outputs import KEY_LINE, PARQUET_KEY, table_format
 
 __all__ = ["write_table"]
 
@@ -43,32 +47,37 @@ def _column_text(col) -> list:
 
 
 def write_table(table: dict, path, *, parquet: bool | None = None, header: Iterable[str] = (),
-                install: str = "pip install pyarrow") -> list[Path]:
-    """Write a dict of equal-length columns as CSV (and Parquet), atomically.
+                install: str = "pip install pyarrow", key: str | None = None) -> list[Path]:
+    """Write a dict of equal-length columns as one CSV or Parquet file, atomically.
 
     Parameters
     ----------
     table : dict
         Column name -> 1-d sequence.
     path : path-like
-        The CSV file.  The Parquet file is the same name with ``.parquet``.
+        The file: ``.parquet`` a Parquet table, any other suffix a CSV table.
     parquet : bool, optional
-        ``None`` (default): also write Parquet if :mod:`pyarrow` is importable;
-        ``True``: require it; ``False``: CSV only.
+        ``None`` (default): the suffix decides; ``True``/``False``: the caller's expectation
+        (a Parquet / CSV table), refused if the name says otherwise.
     header : iterable of str
-        Comment lines written before the CSV header, each prefixed with ``#`` and a space.
+        Comment lines: in a CSV file before the header, each prefixed with ``#`` and a space;
+        in a Parquet file the ``comments`` metadata.
     install : str
-        How to install pyarrow, as the error of ``parquet=True`` without it says (the client's extra).
+        How to install pyarrow, as the error of a Parquet table without it says (the client's extra).
+    key : str, optional
+        The key of the request that writes the table (:func:`runkit.outputs.request_key`):
+        a ``# runkit-request: KEY`` line of a CSV file, the ``runkit_request`` metadata of a Parquet file.
 
     Returns
     -------
     list of pathlib.Path
-        The files written.
+        The file written (one).
     """
     path = Path(path)
-    if path.suffix.lower() == ".parquet" and (parquet is None or parquet):
-        raise OutputError(f"output {path}: give the CSV name (e.g. {path.with_suffix('.csv').name}); the Parquet "
-                          "file is written beside it, and would overwrite the CSV of this name")
+    fmt = table_format(path)
+    if parquet is not None and (fmt == "parquet") != bool(parquet):
+        want = "a .parquet name" if parquet else "a name that does not end in .parquet"
+        raise OutputError(f"output {path}: a {'Parquet' if parquet else 'CSV'} table needs {want}")
     cols = list(table)
     if not cols:
         raise ValueError("table has no columns")
@@ -76,34 +85,35 @@ def write_table(table: dict, path, *, parquet: bool | None = None, header: Itera
     for c in cols:
         if len(table[c]) != n:
             raise ValueError(f"column {c!r} has {len(table[c])} rows, expected {n}")
-    buf = io.StringIO(newline="")
-    for line in header:
-        buf.write(f"# {line}\n")
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(cols)
-    w.writerows(zip(*[_column_text(table[c]) for c in cols]))
-    atomic_write(path, buf.getvalue().encode())
-    written = [path]
-    if parquet is None or parquet:
-        try:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-        except ImportError:
-            if parquet:
-                raise ValueError(f"parquet=True needs pyarrow: {install}") from None
-            return written
-        arrays = {}
-        for c in cols:
-            col = table[c]
-            if isinstance(col, np.ndarray) and col.dtype != object:
-                arrays[c] = pa.array(col)
-            else:
-                arrays[c] = pa.array([None if v is None else (v.item() if isinstance(v, np.generic) else v) for v in col])
-        meta = {b"comments": "\n".join(header).encode()} if header else None
-        t = pa.table(arrays, metadata=meta)
-        pq_path = path.with_suffix(".parquet")
-        sink = pa.BufferOutputStream()
-        pq.write_table(t, sink)
-        atomic_write(pq_path, sink.getvalue().to_pybytes())
-        written.append(pq_path)
-    return written
+    header = list(header) + ([f"{KEY_LINE}{key}"] if key else [])
+    if fmt == "csv":
+        buf = io.StringIO(newline="")
+        for line in header:
+            buf.write(f"# {line}\n")
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(cols)
+        w.writerows(zip(*[_column_text(table[c]) for c in cols]))
+        atomic_write(path, buf.getvalue().encode())
+        return [path]
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise OutputError(f"output {path}: a .parquet table needs pyarrow: {install}") from None
+    arrays = {}
+    for c in cols:
+        col = table[c]
+        if isinstance(col, np.ndarray) and col.dtype != object:
+            arrays[c] = pa.array(col)
+        else:
+            arrays[c] = pa.array([None if v is None else (v.item() if isinstance(v, np.generic) else v) for v in col])
+    meta = {}
+    if header:
+        meta[b"comments"] = "\n".join(header).encode()
+    if key:
+        meta[PARQUET_KEY] = key.encode()
+    t = pa.table(arrays, metadata=meta or None)
+    sink = pa.BufferOutputStream()
+    pq.write_table(t, sink)
+    atomic_write(path, sink.getvalue().to_pybytes())
+    return [path]
