@@ -20,7 +20,7 @@ for a in "$@"; do
 done
 
 if [ "$rerun" = 1 ]; then
-  python "$here/scripts/esmc_sweeps.py"
+  python "$here/scripts/esmc_sweeps.py" --overwrite  # asked to recompute the data: replace the files
 fi
 
 # matplotlib prints a notice to stderr the first time it builds its font cache; build it

@@ -9,11 +9,11 @@ is computed, so that a refusal costs nothing and nothing is half-written.
   where a file is wanted, a file where a folder is wanted, a path under a file, a place
   where nothing can be created.
 * :func:`plan` checks every output of a request together: each path (:func:`check_path`),
-  that no two are the same path or one inside the other, that each table format can be
+  that no two are the same path and none lies under another's file, that each table format can be
   written (Parquet needs pyarrow), and that no existing file is replaced unless it carries
   this request's key (:func:`stored_key`) or ``overwrite`` is given.
 * The key is the provenance marker a table carries: a ``# runkit-request: KEY`` comment
-  line of a CSV file, the ``runkit_request`` entry of a Parquet file's metadata
+  line of a commented CSV file, the last column ``request_key`` of a plain one, the ``runkit_request`` entry of a Parquet file's metadata
   (:mod:`runkit.tables` writes both).  :func:`request_key` makes it from the canonical form
   of what the request asked for (:func:`runkit.keys.key_of`).
 * :class:`OnDisk` records what a request has on disk as it goes, so that the message after
@@ -32,13 +32,15 @@ from pathlib import Path
 from .files import OutputError, existing_ancestor, probe_directory
 from .keys import key_of
 
-__all__ = ["OVERWRITE", "KEY_LINE", "PARQUET_KEY", "Output", "check_path", "plan", "stored_key", "request_key",
+__all__ = ["OVERWRITE", "KEY_LINE", "KEY_COLUMN", "PARQUET_KEY", "Output", "check_path", "plan", "stored_key", "request_key",
            "table_format", "OnDisk", "command_line"]
 
 #: The flag that lets a request replace an existing output that is not its own.
 OVERWRITE = "--overwrite"
 #: The comment line (after ``# ``) of a CSV table that names the request that wrote it.
 KEY_LINE = "runkit-request: "
+#: The last column of a CSV table without comment lines: the key of the request that wrote it.
+KEY_COLUMN = "request_key"
 #: The Parquet metadata entry that names the request that wrote the table.
 PARQUET_KEY = b"runkit_request"
 #: How much of a CSV file's head is read for its key line [bytes] (the ``#`` header precedes the data).
@@ -164,12 +166,20 @@ def stored_key(path) -> str | None:
             head = fh.read(_HEAD_BYTES).decode("utf-8", "replace")
     except OSError:
         return None
-    for line in head.splitlines():
+    lines = head.splitlines()
+    rows = [ln for ln in lines if not ln.startswith("#")]
+    for line in lines:
         if not line.startswith("#"):
             break
         body = line[1:].strip()
         if body.startswith(KEY_LINE.strip()):
             return body[len(KEY_LINE.strip()):].strip() or None
+    if len(rows) >= 2:  # a plain table: the key is its last column's value
+        import csv
+
+        header, first = next(csv.reader([rows[0]])), next(csv.reader([rows[1]]), [])
+        if header and header[-1] == KEY_COLUMN and len(first) == len(header):
+            return first[-1] or None
     return None
 
 
@@ -199,7 +209,7 @@ def plan(outputs, *, key: str | None = None, overwrite: bool = False, flag: str 
     ------
     OutputError
         One line naming the path and what to do: a bad path (:func:`check_path`), two
-        outputs on the same path or one inside the other's folder, a Parquet table
+        outputs on the same path or one under the other (a file), a Parquet table
         without pyarrow, an existing file that is not this request's own output (without
         ``overwrite``).  Folders are not replaced: a results folder is checked by its store.
     """
@@ -212,8 +222,9 @@ def plan(outputs, *, key: str | None = None, overwrite: bool = False, flag: str 
             if a == b:
                 raise OutputError(f"{oa.flag} {oa.path} and {ob.flag} {ob.path} are the same path; give two names")
             for (x, ox), (y, oy) in (((a, oa), (b, ob)), ((b, ob), (a, oa))):
-                if oy.kind == "folder" and y in x.parents:
-                    raise OutputError(f"{ox.flag} {ox.path} is inside {oy.flag} {oy.path}; give a path outside it")
+                if oy.kind == "file" and y in x.parents:  # (a file inside a results folder is fine: never touched)
+                    raise OutputError(f"{ox.flag} {ox.path} is under {oy.flag} {oy.path}, which is a file; give a "
+                                      "path outside it")
     for o in outs:
         if o.table and table_format(o.path) == "parquet":
             try:

@@ -17,7 +17,7 @@ from typing import Iterable
 import numpy as np
 
 from .files import OutputError, atomic_write
-from .outputs import KEY_LINE, PARQUET_KEY, table_format
+from .outputs import KEY_COLUMN, KEY_LINE, PARQUET_KEY, table_format
 
 __all__ = ["write_table"]
 
@@ -66,7 +66,8 @@ def write_table(table: dict, path, *, parquet: bool | None = None, header: Itera
         How to install pyarrow, as the error of a Parquet table without it says (the client's extra).
     key : str, optional
         The key of the request that writes the table (:func:`runkit.outputs.request_key`):
-        a ``# runkit-request: KEY`` line of a CSV file, the ``runkit_request`` metadata of a Parquet file.
+        a CSV file with ``header`` lines gets a ``# runkit-request: KEY`` line, one without them a last
+        column ``request_key``; a Parquet file the ``runkit_request`` metadata.
 
     Returns
     -------
@@ -85,7 +86,15 @@ def write_table(table: dict, path, *, parquet: bool | None = None, header: Itera
     for c in cols:
         if len(table[c]) != n:
             raise ValueError(f"column {c!r} has {len(table[c])} rows, expected {n}")
-    header = list(header) + ([f"{KEY_LINE}{key}"] if key else [])
+    header = list(header)
+    if fmt == "csv" and key:
+        if header:  # a commented file: one more comment line
+            header.append(f"{KEY_LINE}{key}")
+        else:  # a plain CSV file stays plain (a reader needs no comment option): one more column, last
+            if KEY_COLUMN in table:
+                raise ValueError(f"table has a column {KEY_COLUMN!r}, the name of the request key's column")
+            table = {**table, KEY_COLUMN: [key] * n}
+            cols.append(KEY_COLUMN)
     if fmt == "csv":
         buf = io.StringIO(newline="")
         for line in header:

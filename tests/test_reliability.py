@@ -91,7 +91,9 @@ def test_2_a_symlink_is_written_through(tmp_path, capsys):
     target.write_text("old")
     link = tmp_path / "link.csv"
     link.symlink_to(target)
-    assert cli.main([*SWEEP, "--out", str(link)]) == 0
+    assert cli.main([*SWEEP, "--out", str(link)]) == 2  # "old" is not this sweep's table (issue 23)
+    assert target.read_text() == "old"
+    assert cli.main([*SWEEP, "--out", str(link), "--overwrite"]) == 0
     assert link.is_symlink() and os.readlink(link) == str(target)
     assert target.read_text().splitlines()[0].startswith("mass_ratio")
 
@@ -512,5 +514,12 @@ def test_14_many_species_single_point_is_fast_and_the_same_on_both_engines():
 
 
 def test_fuzz_found_a_parquet_out_name_would_overwrite_its_csv(tmp_path, capsys):
-    assert cli.main([*SWEEP, "--out", str(tmp_path / "g.parquet")]) == 2
-    assert "CSV name" in capsys.readouterr().err and not list(tmp_path.iterdir())
+    # issue 23: the suffix picks the format, one file and no CSV beside it (without pyarrow: refused up front)
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        assert cli.main([*SWEEP, "--out", str(tmp_path / "g.parquet")]) == 2
+        assert "needs pyarrow" in capsys.readouterr().err and not list(tmp_path.iterdir())
+        return
+    assert cli.main([*SWEEP, "--out", str(tmp_path / "g.parquet")]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["g.parquet"]

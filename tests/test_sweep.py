@@ -148,7 +148,10 @@ def test_granvisc_sweep_cli_with_a_spec_file_and_flags(tmp_path, capsys):
     assert float(rows[-1]["eta"]) == float(r.eta) and float(rows[-1]["size_ratio"]) == 1.5
     assert rows[0]["git_revision"] and rows[0]["granvisc_version"] == gv.__version__
     assert not (tmp_path / "g.csv.parts").exists()  # theory chunks are removed once the table is written
+    assert not out.with_suffix(".parquet").exists()  # no side file (issue 23): the suffix of --out picks the format
     pq = pytest.importorskip("pyarrow.parquet")
+    assert cli.main(["sweep", str(spec), "--size-ratio", "1.5", "--out", str(out.with_suffix(".parquet")),
+                     "--workers", "1"]) == 0
     t = pq.read_table(out.with_suffix(".parquet"))
     assert t.num_rows == 6 and t.column("eta").to_pylist()[-1] == float(r.eta)
 

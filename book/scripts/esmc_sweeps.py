@@ -125,11 +125,15 @@ def main(argv=None) -> int:
     p.add_argument("--results", type=Path, default=None,
                    help="per-block results, for resuming (default: OUT/.sweep-results)")
     p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace data files that another run (other settings, or none recorded) wrote; without it "
+                   "they are refused before anything runs (a rerun of the same settings replaces its own files)")
     args = p.parse_args(argv)
 
     try:
         from esmc.sweep import esmc_sweep, point_keys
         from granvisc.sweep import write_table
+        from runkit import outputs
     except ImportError as exc:
         print(f"esmc_sweeps: esmc/granvisc are not importable ({exc}); nothing was run", file=sys.stderr)
         return 2
@@ -140,6 +144,17 @@ def main(argv=None) -> int:
     figs = {name: figure_points(name) for name in args.figures if bookdata.ALL_FIGURES[name]["points"]}
     every = [pt for pts in figs.values() for pt in pts]
     results = args.results or args.out / ".sweep-results"
+    # every data file is checked before anything runs (runkit.outputs): replaced only when this same request
+    # (figure, points, settings, seed) wrote it, or with --overwrite
+    keys = {name: outputs.request_key({"command": "book esmc_sweeps", "figure": name, "seed": args.seed,
+                                       "points": point_keys(pts, settings)}) for name, pts in figs.items()}
+    try:
+        for name in figs:
+            outputs.plan([outputs.Output(args.out / f"{name}.csv", "--out", table=True),
+                          outputs.Output(results, "--results", "folder")], key=keys[name], overwrite=args.overwrite)
+    except ValueError as exc:
+        print(f"esmc_sweeps: error: {exc}", file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
     table, stats = esmc_sweep(every, settings=settings, seed=args.seed, replicas_per_task=args.replicas_per_task,
                               results_dir=results, workers=args.workers, scheduler=args.scheduler,
@@ -178,7 +193,7 @@ def main(argv=None) -> int:
             f"({stats.backend}, {stats.computed} blocks computed, {stats.reused} reused)",
         ]
         path = args.out / f"{name}.csv"
-        write_table(cols, path, parquet=False, header=header)
+        write_table(cols, path, parquet=False, header=header, key=keys[name])
         print(f"{path}: {len(pts)} points, eta relative errors {min(errs):.4f}-{max(errs):.4f}")
     print(f"esmc_sweeps: {len(table['key'])} distinct points, {stats.computed} replica blocks computed, "
           f"{stats.reused} reused, {stats.backend}, {wall:.1f} s")
