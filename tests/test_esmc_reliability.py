@@ -291,7 +291,9 @@ def test_item12_sweep_interrupt_is_one_line_and_leaves_no_workers(sig, rc, tmp_p
             proc.wait(timeout=30)
     assert proc.returncode == rc, err
     line = _one_error_line(err)
-    assert "replica blocks are kept" in line and "rerun the same command" in line
+    # what is on disk (issue 23): the blocks kept, or none finished yet; either way the command that resumes
+    assert ("replica blocks are kept" in line or "before any of the replica blocks finished" in line)
+    assert "rerun the same command" in line and "esmc sweep" in line
     gone, alive = psutil.wait_procs(children, timeout=30)
     for c in alive:
         c.kill()
