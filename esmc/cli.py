@@ -235,6 +235,12 @@ def sweep(args) -> int:
                   key=key, overwrite=args.overwrite)
     check_writable(out, "--out")
     check_writable(results / "probe", "--results", create_dirs=True)
+    from . import cost as _ecost  # memory (refused beyond what is available) and time, before anything runs
+
+    todo = [t for t in plan.tasks if not ResultStore(results).has(t.key)]
+    told = _ecost.check_sweep(todo, 1 if (workers is None and len(todo) <= 1) else workers)
+    if args.progress or (args.progress is None and sys.stderr.isatty()):
+        print(f"esmc sweep: {len(todo)} of {len(plan.tasks)} replica blocks to run, {told.text()}", file=sys.stderr)
     command = _outputs.command_line("esmc", sys.argv[1:] if _STATE.get("argv") is None else _STATE["argv"])
     on_disk = _outputs.OnDisk(command, results=results, blocks=lambda: plan.blocks_done(ResultStore(results)),
                               total=len(plan.tasks), unit="replica blocks")

@@ -384,6 +384,8 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, en
     integer K in [2, 5]: the state with :math:`a_{i,2}..a_{i,K}`
     (``granvisc.sonine.homogeneous_state_sonine``; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
     """
+    if isinstance(mixture, Mixture):  # the memory it needs, before any allocation (granvisc.cost)
+        _cost.check_viscosity(mixture.s, mixture.size, cumulants=cumulants, what="mixture")
     if _cumulant_order(cumulants):
         from . import sonine as _sonine
 

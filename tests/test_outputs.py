@@ -285,3 +285,17 @@ def test_book_script_refuses_a_data_file_it_did_not_write(tmp_path, capsys):
     line = _one_line(capsys.readouterr().err)
     assert "fig5.csv" in line and "--overwrite" in line
     assert (tmp_path / "fig5.csv").read_text() == USER and sorted(p.name for p in tmp_path.iterdir()) == ["fig5.csv"]
+
+
+@pytest.mark.esmc
+def test_6_an_esmc_sweep_is_refused_before_it_simulates():
+    from esmc import cost as ecost
+    from esmc.sweep import plan_sweep
+
+    plan = plan_sweep([dict(masses=[1.0], phi=0.1, alpha=0.9)],
+                      dict(particles=20000, replicas=8, duration=10, burn_in=2), seed=1, replicas_per_task=4)
+    c = ecost.estimate(plan.tasks, workers=2)
+    # two blocks of 4 replicas at once, each at least its velocities (4 x 20000 x 3 float64 = 1.92 MB)
+    assert c.bytes >= 2 * 4 * 20000 * 3 * 8 and c.seconds > 0 and c.workers == 2
+    with pytest.raises(ValueError, match=r"GiB .*--replicas-per-task"):
+        ecost.check_sweep(plan.tasks, workers=2, have=10**6)
