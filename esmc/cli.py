@@ -250,8 +250,11 @@ def sweep(args) -> int:
             stats = run_plan(plan, store, workers=workers, scheduler=args.scheduler or run_opts.get("scheduler"),
                              dask_local=dask_local, progress=args.progress)
             table, _ = assemble(plan.points, store, sweep_seed=seed, theory=theory)
-            files = write_table(table, out, key=key)
-            on_disk.tables = list(files)
+            from runkit.signals import deferred_signals
+
+            with deferred_signals():  # a signal while the table is written acts after it is recorded as written
+                files = write_table(table, out, key=key)
+                on_disk.tables = list(files)
         except KeyboardInterrupt as exc:
             print(f"esmc: {on_disk.message(_kind(exc))}", file=sys.stderr)
             return _exit_code(exc)

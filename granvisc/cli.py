@@ -249,8 +249,8 @@ def cmd_sweep(a) -> int:
     files = write_table(table, out, key=key)
     a.on_disk.tables = list(files)
     if not a.keep_results:
+        a.on_disk.blocks_removed = True  # (signals are deferred: the discard below completes before one acts)
         ResultStore(results).discard(stats.keys)  # only this sweep's block files; never anything else
-        a.on_disk.blocks_removed = True
     ok = int(np.sum(table["status"] & _st.FATAL == 0))
     print(f"wrote {len(table['status'])} points ({ok} with a physical solution) to "
           + " and ".join(str(f) for f in files)

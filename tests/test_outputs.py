@@ -299,3 +299,16 @@ def test_6_an_esmc_sweep_is_refused_before_it_simulates():
     assert c.bytes >= 2 * 4 * 20000 * 3 * 8 and c.seconds > 0 and c.workers == 2
     with pytest.raises(ValueError, match=r"GiB .*--replicas-per-task"):
         ecost.check_sweep(plan.tasks, workers=2, have=10**6)
+
+
+@pytest.mark.esmc
+@pytest.mark.numba
+def test_5_esmc_sweep_a_signal_while_the_table_is_written(tmp_path, capsys, monkeypatch):
+    import esmc.sweep as esweep
+    from esmc import cli as ecli
+
+    out = tmp_path / "e.csv"
+    _interrupt_during(monkeypatch, esweep, "write_table")  # esmc.cli imports it from esmc.sweep when it runs
+    assert ecli.main([*ESMC, "--out", str(out)]) == 130
+    line = _one_line(capsys.readouterr().err)
+    assert "table is complete" in line and str(out) in line and len(_data_rows(out)) == 1
