@@ -143,8 +143,8 @@ def _sweep_parser(sub):
 
     w = sub.add_parser(
         "sweep", help="simulate many parameter points (replica blocks on all local cores, or a Dask cluster)",
-        description="Simulate every point of a grid (and/or a list of points) and write one tidy table (CSV, and "
-        "Parquet where pyarrow is installed) with the parameters, the estimates and their standard errors, the "
+        description="Simulate every point of a grid (and/or a list of points) and write one tidy table (CSV, or "
+        "Parquet for a .parquet --out) with the parameters, the estimates and their standard errors, the "
         "theory, and provenance. Replica blocks run on all local cores (or on Dask); finished blocks are kept in "
         "the results folder, so rerunning the same command after an interruption computes only what is missing.",
     )

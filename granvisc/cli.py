@@ -273,7 +273,7 @@ def build_parser():
     s = sub.add_parser(
         "sweep", help="a table over a grid of parameters (local cores, or a Dask cluster)",
         description="Evaluate the theory on the outer product of the swept parameters and write one tidy table "
-        "(CSV, and Parquet where pyarrow is installed). The grid is split into chunks that run on all local "
+        "(CSV, or Parquet for a .parquet --out). The grid is split into chunks that run on all local "
         "cores (the compiled kernel's threads, a process pool with --workers, or a Dask cluster); finished "
         "chunks are kept in the results folder, so a restarted sweep resumes. A TOML spec file may give the mixture, the grid and the settings (see granvisc.sweep); "
         "flags override it.",

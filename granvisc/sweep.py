@@ -11,7 +11,7 @@ resume; one tidy table, :func:`write_table`).
 
 Specification file (TOML)::
 
-    out = "grid.csv"            # output table (CSV; .parquet beside it where pyarrow is installed)
+    out = "grid.csv"            # output table (CSV; a .parquet name: Parquet, with pyarrow)
     seed = 1                    # sweep seed (simulations)
 
     [mixture]                   # fixed parameters (binary shorthand or masses/diameters/fractions)
@@ -553,6 +553,6 @@ def _grid_size(grid) -> int:
 
 
 def write_table(table: dict, path, **kw):
-    """Write a column dict as CSV (and Parquet where pyarrow is installed), atomically; see :func:`runkit.tables.write_table`."""
+    """Write a column dict as CSV (or Parquet, for a .parquet name), atomically; see :func:`runkit.tables.write_table`."""
     kw.setdefault("install", INSTALL_EXTRA)
     return _tables.write_table(table, path, **kw)

@@ -7,7 +7,8 @@
   :mod:`runkit.keys` (task keys, seeds, provenance), :mod:`runkit.tasks` (tasks, run in this
   process, a process pool or on Dask), :mod:`runkit.store` (per-task result files in a folder
   the store owns), :mod:`runkit.signals` (Ctrl-C and SIGTERM at safe points),
-  :mod:`runkit.tables` (one tidy table, CSV and Parquet), :mod:`runkit.spec` (TOML
+  :mod:`runkit.tables` (one tidy table, CSV or Parquet by its suffix), :mod:`runkit.outputs` (which outputs may
+  be replaced, checked before any work), :mod:`runkit.spec` (TOML
   specification files of registered tables).
 
 Nothing here imports granvisc, esmc or the derivations.
