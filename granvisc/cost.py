@@ -14,10 +14,11 @@ command line calls them before it builds one).
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 
-__all__ = ["SQUARES", "viscosity_bytes", "sweep_bytes", "available_bytes", "check_viscosity", "check_sweep",
+__all__ = ["ALWAYS_FITS", "SQUARES", "viscosity_bytes", "sweep_bytes", "available_bytes", "check_viscosity", "check_sweep",
            "species_of", "GiB"]
 
 GiB = float(2**30)
@@ -46,9 +47,14 @@ def _threads() -> int:
         return 1
 
 
+@functools.lru_cache(maxsize=1)
+def _cores() -> int:
+    return os.cpu_count() or 1  # (asked once: it costs ~20 us, a tenth of a small call)
+
+
 def _chunks(points: int) -> int:
     """Parallel chunks of the first-Sonine kernel (granvisc.viscosity._run: at most 8 per core)."""
-    return max(1, min(points, 8 * (os.cpu_count() or 1)))
+    return max(1, min(points, 8 * _cores()))
 
 
 def viscosity_bytes(species: int, points: int = 1, *, sonine=1, cumulants=True) -> int:
@@ -100,7 +106,13 @@ def available_bytes() -> int | None:
     return None
 
 
+#: Needs below this are never refused, and the machine is not asked [bytes]: every small call stays as cheap as before.
+ALWAYS_FITS = 256 * 2**20
+
+
 def _refuse(need: int, what: str, change: str, have=None) -> None:
+    if have is None and need < ALWAYS_FITS:
+        return
     have = available_bytes() if have is None else have
     if have is not None and need > have:
         raise ValueError(f"{what} needs about {need / GiB:.3g} GiB of memory, more than the {have / GiB:.3g} GiB "
@@ -127,6 +139,8 @@ def check_viscosity(species: int, points: int = 1, *, sonine=1, cumulants=True, 
     ``have`` replaces :func:`available_bytes` (tests).
     """
     need = viscosity_bytes(species, points, sonine=sonine, cumulants=cumulants)
+    if have is None and need < ALWAYS_FITS:
+        return need
     have = available_bytes() if have is None else have
     one = 8 * (SQUARES["point"] + SQUARES["chunk"] + (SQUARES["sonine"] if sonine != 1 else 0))
     fit = f" (about {math.isqrt(have // one)} fit in one call)" if have else ""

@@ -245,6 +245,7 @@ def test_6_twenty_thousand_species_are_refused_before_any_allocation(monkeypatch
 
 def test_6_the_library_refuses_too(monkeypatch):
     monkeypatch.setattr(cost, "available_bytes", lambda: 10**6)
+    monkeypatch.setattr(cost, "ALWAYS_FITS", 0)  # (small needs are not checked: no /proc read per call)
     mix = gv.Mixture(masses=np.linspace(1, 2, 400), phi=0.2, alpha=0.9)  # 400 species: ~15 MB needed
     with pytest.raises(ValueError, match=r"mixture with 400 species .* GiB"):
         gv.shear_viscosity(mix)
