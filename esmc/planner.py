@@ -20,7 +20,7 @@ import numpy as np
 from . import _numba
 from . import defaults as _defaults
 from .estimate import ESTIMATORS, resolve_estimator, window_mask
-from .measure import MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA
+from .layout import MEAS_LITERAL, MEAS_MOM4, MEAS_PC, MEAS_ZETA
 from .rates import AUTO_COLLISIONS_PER_STEP, MAX_COLLISIONS_PER_STEP, check_time_step, collision_fractions
 from .rates import relaxation_times, stationary_gamma
 from .state import EsmcWarning, System, build_system, mixture_dimension
@@ -54,7 +54,7 @@ WARN_WINDOW_TIMES = 5.0
 MAX_STRAIN_PER_STEP = 0.05
 
 #: Diagnostics :func:`esmc.simulate` can measure (``measure=``) and the per-candidate or
-#: per-collision work each needs (``MEAS_*`` of :mod:`esmc.measure`).  The kinetic
+#: per-collision work each needs (``MEAS_*`` of :mod:`esmc.layout`).  The kinetic
 #: pressure tensor, the temperature ratios and the counters cost O(s) per step and
 #: are always kept.
 DIAGNOSTICS = {
@@ -82,7 +82,7 @@ class RunPlan:
     bin_width : float
         Width of a bin in collision times, ``bin_steps * h`` [-].
     flags : int
-        ``MEAS_*`` bit mask of what the kernels measure (:mod:`esmc.measure`).
+        ``MEAS_*`` bit mask of what the kernels measure (:mod:`esmc.layout`).
     relaxation_time : float
         Slowest velocity relaxation time :math:`\\nu\\tau` of the species
         (:func:`esmc.rates.relaxation_times`) [-].
@@ -181,8 +181,11 @@ def measure_flags(measure, system):
     if measure is None or (isinstance(measure, str) and measure == "all"):
         names = tuple(DIAGNOSTICS)
     else:
+        if not isinstance(measure, (str, list, tuple)):
+            raise ValueError(f"measure must name diagnostics among {', '.join(DIAGNOSTICS)} (a name, a list of "
+                             f"names, or 'all'); got {measure!r}")
         names = (measure,) if isinstance(measure, str) else tuple(measure)
-        bad = [n for n in names if n not in DIAGNOSTICS]
+        bad = [n for n in names if not isinstance(n, str) or n not in DIAGNOSTICS]
         if bad or not names:
             raise ValueError(f"measure must name diagnostics among {', '.join(DIAGNOSTICS)} (or 'all'); got {measure!r}")
         names = tuple(n for n in DIAGNOSTICS if n in names)
@@ -364,7 +367,7 @@ def _warn_window(system, window, burn_in, tau_max, slow, transient):
 # --------------------------------------------------------------- memory
 def state_bytes(system: System, replicas, nbins) -> int:
     """Memory of the state of ``replicas`` replicas [bytes] (velocities and time series dominate)."""
-    from .measure import NSUM, n_series
+    from .layout import NSUM, n_series
 
     s = system.s
     per = system.N * 3 * 8 + nbins * n_series(s) * 8 + s * (NSUM + 2 * s) * 8 + 128
