@@ -371,6 +371,6 @@ def _grid_size(grid) -> int:
 
 
 def write_table(table: dict, path, **kw):
-    """Write a column dict as CSV (and Parquet where pyarrow is installed), atomically; see :func:`runkit.tables.write_table`."""
+    """Write a column dict as CSV (or Parquet, for a .parquet name), atomically; see :func:`runkit.tables.write_table`."""
     kw.setdefault("install", INSTALL_EXTRA)
     return _tables.write_table(table, path, **kw)

@@ -22,6 +22,7 @@ import numbers
 
 import numpy as np
 
+from . import cost as _cost
 from . import defaults as _defaults
 from . import request as _request
 from . import sonine as _sonine
@@ -146,6 +147,7 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, en
     (``granvisc.sonine.homogeneous_state_sonine``; ``c`` = :math:`2a_{i,2}`; K = 2 is ``True``).
     """
     req = _request.make_request(mixture, cumulants=cumulants, engine=engine, on_failure=on_failure)
+    _check_memory(req)
     if req.cumulants > 2:
         return _sonine.homogeneous_result(req)
     return kernel_result(mixture, "driven", req.cumulants == 2, _LEVEL["homogeneous"], req.engine, req.on_failure)
@@ -161,7 +163,16 @@ def _cumulant_order(cumulants) -> bool:
 def _calculate(req: _request.Request, level: int) -> Result:
     """The viscosity of a parsed request: the first-Sonine kernel (N = 1 with K = 0 or 2 and no SonineState)
     or the Sonine-order solve (:func:`granvisc.sonine.solve_request`)."""
+    _check_memory(req)
     if req.first_sonine_kernel and not isinstance(req.state, _sonine.SonineState):
         return kernel_result(req.mixture, req.thermostat, req.cumulants == 2, level, req.engine, req.on_failure,
                              req.state)
     return _sonine.solve_request(req, level)
+
+
+def _check_memory(req: _request.Request) -> None:
+    """The memory the request needs, from its shape, before anything is allocated (:mod:`granvisc.cost`):
+    a ValueError naming the mixture beyond the memory available."""
+    mix = req.mixture
+    if isinstance(mix, Mixture):
+        _cost.check_viscosity(mix.s, mix.size, sonine=req.sonine, cumulants=req.cumulants_value, what="mixture")
