@@ -19,7 +19,7 @@ import dataclasses
 import os
 import warnings
 
-__all__ = ["SECONDS_PER_UNIT", "SweepCost", "estimate", "check_sweep"]
+__all__ = ["SECONDS_PER_UNIT", "SweepCost", "estimate", "check_sweep", "run_estimate"]
 
 #: Seconds of one core per unit of the sweep's task cost (particles x replicas x duration x mean collision
 #: frequency): 3.1e-7 measured (see the module docstring), rounded up.
@@ -89,3 +89,17 @@ def check_sweep(tasks, workers=None, have=None) -> SweepCost:
                          f"{have / 2**30:.3g} GiB available; give a smaller --replicas-per-task, fewer --workers "
                          "or fewer --particles")
     return c
+
+
+def run_estimate(system, replicas, duration, nbins, threads=1) -> SweepCost:
+    """The memory and time of one run (``esmc run``, :func:`esmc.simulate`) from its plan: the replicas' state
+    (:func:`esmc.planner.state_bytes`) and particles x replicas x duration x mean collision frequency x
+    :data:`SECONDS_PER_UNIT` on ``threads`` cores (the sweep's price of a block, :func:`estimate`)."""
+    import numpy as np
+
+    from .planner import state_bytes
+
+    n = max(1, int(threads))
+    units = float(system.N) * int(replicas) * float(duration) * float(np.mean(system.collision_frequency()))
+    return SweepCost(int(state_bytes(system, replicas, nbins)), units * SECONDS_PER_UNIT / n, n,
+                     f"{int(replicas)} replicas x {system.N} particles")

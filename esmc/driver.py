@@ -17,6 +17,7 @@ import dataclasses
 import math
 import os
 import signal
+import sys
 import threading
 import time
 import warnings
@@ -390,6 +391,11 @@ def simulate(
     )
     R = params["replicas"]
     check_memory(system, R, run.nbins)
+    if progress:  # the cost, told before the work (esmc.cost); with the progress bar, as esmc sweep does
+        from . import cost as _cost
+
+        told = _cost.run_estimate(system, R, params["duration"], run.nbins, threads_arg(threads) or _numba.max_threads())
+        print(f"esmc run: {told.largest_block}, {told.text()}", file=sys.stderr)
     if checkpoint == "auto":
         checkpoint = _ckpt.default_checkpoint_path(params)
     if checkpoint is not None:

@@ -382,12 +382,17 @@ def _physical_memory():
 
 
 def check_memory(system: System, replicas, nbins) -> None:
-    """Refuse a run whose state would not fit in this machine's memory (instead of a MemoryError, or swapping)."""
+    """Refuse a run whose state would not fit in this machine's memory (instead of a MemoryError, or swapping):
+    more than half of its physical memory, or more than the memory available now (``granvisc.cost``)."""
+    from granvisc.cost import ALWAYS_FITS, available_bytes
+
     need = state_bytes(system, replicas, nbins)
+    what = f"the run's state needs {need / 2**30:.3g} GiB ({replicas} replicas x {system.N} particles, {nbins} " \
+           "time-series bins)"
+    fix = "lower particles or replicas (or bins)"
     have = _physical_memory()
     if have is not None and need > 0.5 * have:
-        raise ValueError(
-            f"the run's state needs {need / 2**30:.3g} GiB ({replicas} replicas x {system.N} particles, {nbins} "
-            f"time-series bins), more than half of this machine's memory ({have / 2**30:.3g} GiB); lower particles "
-            "or replicas (or bins)"
-        )
+        raise ValueError(f"{what}, more than half of this machine's memory ({have / 2**30:.3g} GiB); {fix}")
+    free = available_bytes() if need > ALWAYS_FITS else None
+    if free is not None and need > free:
+        raise ValueError(f"{what}, more than the {free / 2**30:.3g} GiB available now; {fix}")
