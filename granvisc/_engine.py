@@ -175,7 +175,7 @@ def sonine_kernel(engine: str, dimension: int):
 
 
 def choose(engine: str, npoints: int, species: int = 2) -> str:
-    """The engine that runs ``npoints`` points of ``species`` species: by cost, see :data:`AUTO_NUMBA_MIN_COST`."""
+    """The engine that runs ``npoints`` points of ``species`` species: by cost, see ``AUTO_NUMBA_MIN_COST``."""
     if engine == "auto":
         if os.environ.get("GRANVISC_ENGINE") in ("python", "numba"):
             return os.environ["GRANVISC_ENGINE"]

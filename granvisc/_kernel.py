@@ -5,7 +5,7 @@ ordinary imports: imported as it is, this module is the plain-Python engine (for
 handful of points, no compilation); :mod:`granvisc._engine` compiles the same source
 files (this one and :mod:`granvisc._kernel_state`) with ``numba.njit`` for the
 ``numba`` engine.  The only name the compiled engine rebinds beyond the functions
-is :data:`prange` (``numba.prange`` there).
+is ``prange`` (``numba.prange`` there).
 
 Outputs are stored by name: the scalar outputs of a point go into a row at the
 columns of :mod:`granvisc.fields`, the status bits are those of

@@ -4,7 +4,7 @@ Imported as it is, this module is the ``python`` engine of the Sonine-order solv
 (:mod:`granvisc.sonine`); :func:`granvisc._engine.sonine_kernel` executes the same source
 once more (``granvisc._sonine_kernel_numba``) and replaces every function by its
 ``numba.njit`` compilation, and makes the d = 2 twin (``granvisc._sonine_kernel_d2[_numba]``)
-by setting :data:`DIM` and binding the ``*_d2`` generated functions (same names, arguments and
+by setting ``DIM`` and binding the ``*_d2`` generated functions (same names, arguments and
 ``OUTPUTS``), exactly as it does for the first-Sonine kernel (:mod:`granvisc._kernel`).
 So the two engines run one algorithm and cannot drift.
 
@@ -13,12 +13,12 @@ generalizes (46) of Garzo & Montanero, PRE 67, 021204 (2003), with the c_i corre
 (C7)-(C8) in the leading block, the dense right-hand side (B7) projected on
 :math:`V_xV_yS_p`, and the order-N kinetic viscosities in the collisional transfer (50) and the
 pressure (36).  The pair cores :math:`\\tau^{pq}` do not depend on the order, so the matrix is
-assembled once at order :data:`NMAX` and the order-n system is the leading n x n corner of each
+assembled once at order ``NMAX`` and the order-n system is the leading n x n corner of each
 species block; ``sonine="auto"`` solves order after order and stops by :func:`converged`.
 
-Inputs and outputs are stored by name: the columns of ``point`` (:data:`ZETA_` ...), the rows
-of ``species`` (:data:`MASS_` ...) and of ``pairs`` (:data:`SIGMA_` ...), the columns of the
-output row (:data:`ETA_C_` ...), and status bits of :mod:`granvisc.status`.  The generated
+Inputs and outputs are stored by name: the columns of ``point`` (``ZETA_`` ...), the rows
+of ``species`` (``MASS_`` ...) and of ``pairs`` (``SIGMA_`` ...), the columns of the
+output row (``ETA_C_`` ...), and status bits of :mod:`granvisc.status`.  The generated
 three-output functions are unpacked into locals named after their ``OUTPUTS``; the pair cores
 ``tau_pair`` (``T1_p_q``, ``T2_p_q``) and ``tau_self`` (``tau_p_q``) are read at index
 p * NMAX + q of their ``OUTPUTS`` (``tests/test_kernel_names.py``-style check in

@@ -24,12 +24,13 @@ __all__ = ["ALWAYS_FITS", "SQUARES", "viscosity_bytes", "sweep_bytes", "availabl
 GiB = float(2**30)
 #: float64 arrays of species x species entries alive at the peak of a call, by where they live:
 #: ``point``: per point (the Mixture's contact values chi, the kernel's copies of chi and alpha_ij,
-#: granvisc.viscosity._flatten; a given alpha_ij array adds one);
+#: granvisc._first_sonine._flatten; a given alpha_ij array adds one);
 #: ``chunk``: per parallel chunk of the first-Sonine kernel (its work array W2, NW2 = 9, granvisc._kernel);
 #: ``sonine``: per point solved at once beyond the first Sonine approximation (the (s NMAX)^2 matrix M, the
-#: system A, and the two copies of the linear solve, NMAX = 6: 4 x 36, granvisc._sonine_numba).
+#: system A, the inputs of granvisc.sonine._inputs, NMAX = 6: 4 x 36; the traced peak of bench_memory.py at
+#: 100 and 300 species is within 3 % of it with the order-N engine of granvisc._sonine_kernel).
 SQUARES = {"point": 3, "chunk": 9, "sonine": 4 * 36}
-#: float64 arrays of ``species`` entries per point (inputs, outputs, kernel vectors: granvisc.viscosity._run).
+#: float64 arrays of ``species`` entries per point (inputs, outputs, kernel vectors: granvisc._first_sonine._run).
 LINES = 40
 #: Fixed cost of one call [bytes]: the Result, the kernel's scalars (measured ~20 kB at 10 species).
 BASE = 16 * 1024
@@ -53,7 +54,7 @@ def _cores() -> int:
 
 
 def _chunks(points: int) -> int:
-    """Parallel chunks of the first-Sonine kernel (granvisc.viscosity._run: at most 8 per core)."""
+    """Parallel chunks of the first-Sonine kernel (granvisc._first_sonine._run: at most 8 per core)."""
     return max(1, min(points, 8 * _cores()))
 
 

@@ -32,8 +32,8 @@ SHORTHAND = dict(mass_ratio=MASS_RATIO, size_ratio=SIZE_RATIO, x1=X1)
 THERMOSTAT = "driven"
 CUMULANTS = True
 SONINE = 1
-#: Relative tolerance of ``sonine="auto"`` (|eta_N - eta_(N-1)| / |eta_N| at the order chosen): 1e-4, well
-#: below the few-percent gap between theory and simulation the library is compared with.
+#: Relative tolerance of ``sonine="auto"`` (the relative changes ``|eta_N - eta_(N-1)| / |eta_N|`` of the last two
+#: orders): 1e-4, well below the few-percent gap between theory and simulation the library is compared with.
 SONINE_RTOL = 1e-4
 #: The engine of the calculation: "auto" chooses plain Python or Numba by cost (granvisc._engine).
 ENGINE = "auto"

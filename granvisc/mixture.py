@@ -172,12 +172,12 @@ class Mixture:
         The full symmetric matrix :math:`\\alpha_{ij}` instead of ``alpha``.
     mass_ratio, size_ratio, x1 : array_like, optional
         Binary shorthand: :math:`m_1/m_2 > 0`, :math:`\\sigma_1/\\sigma_2` in [1e-25, 1e25]
-        (:data:`DIAMETER_MAX`),
+        (:data:`granvisc.mixture.DIAMETER_MAX`),
         :math:`x_1 \\in [0, 1]` (defaults 1, 1, 1/2, ``granvisc.defaults.SHORTHAND``,
         when the other shorthand parameters are given).
     masses, diameters : sequence or array_like, shape (..., s), optional
         Masses [any mass unit], positive, and diameters [any length unit], in [1e-25, 1e25]
-        (:data:`DIAMETER_MAX`).
+        (:data:`granvisc.mixture.DIAMETER_MAX`).
         A diameter list defaults to all ones, a mass list to all ones.
     fractions : sequence or array_like, shape (..., s), optional
         Mole fractions, each in [0, 1], summing to 1 (default: equal).

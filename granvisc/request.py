@@ -41,7 +41,7 @@ ON_FAILURE = ("raise", "nan")
 
 
 class BadParameter(ValueError):
-    """A ``ValueError`` for one parameter of a request; :attr:`parameter` names it (``"sonine"``, ...).
+    """A ``ValueError`` for one parameter of a request; its ``parameter`` attribute names it (``"sonine"``, ...).
 
     The message is the parameter's one message; a command line prefixes the flag or spec entry the
     value came from (``--sonine: sonine must be ...``) and leaves the message as it is.
@@ -240,7 +240,7 @@ class Request:
         ``"auto"``, ``"python"`` or ``"numba"``.
     on_failure : str
         ``"raise"`` or ``"nan"``.
-    state : Result or SonineState or None
+    state : Result or granvisc.states.SonineState or None
         A homogeneous state computed before, checked against the mixture and ``cumulants``.
     quantities : tuple or None
         The outputs asked for (None: all the function computes).

@@ -19,7 +19,7 @@ __all__ = ["SonineState"]
 
 @dataclass
 class SonineState:
-    """Homogeneous state (35) with Sonine coefficients a_{i,2}..a_{i,K} (:func:`homogeneous_state_sonine`).
+    """Homogeneous state (35) with Sonine coefficients a_{i,2}..a_{i,K} (:func:`granvisc._sonine_state.homogeneous_state_sonine`).
 
     Attributes
     ----------

@@ -75,7 +75,7 @@ def _finite(text) -> float:
 
 
 def check_grid_size(n: int, what: str = "the grid") -> None:
-    """Raise :class:`SpecError` if ``n`` points exceed :data:`MAX_GRID_POINTS` (before anything is allocated)."""
+    """Raise :class:`SpecError` if ``n`` points exceed :data:`runkit.sweepspec.MAX_GRID_POINTS` (before anything is allocated)."""
     if n > MAX_GRID_POINTS:
         raise SpecError(f"{what} has {n:.3g} points, more than the limit of {MAX_GRID_POINTS:.3g} "
                         "(runkit.sweepspec.MAX_GRID_POINTS); split the sweep into several")
