@@ -102,8 +102,8 @@ def test_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, capsys)
     assert not os.path.exists(ckpt)
 
 
-def test_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, monkeypatch, capsys):
-    monkeypatch.chdir(tmp_path)
+def _interrupt_the_second_chunk(monkeypatch):
+    """A Ctrl-C during the run's second kernel chunk (chunks made tiny); returns the real kernel to restore."""
     real = D.run_kernel
     calls = {"n": 0}
 
@@ -115,6 +115,12 @@ def test_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, mon
 
     monkeypatch.setattr(D, "run_kernel", flaky)
     monkeypatch.setattr(D, "CHUNK_SECONDS", 0.001)
+    return real
+
+
+def test_default_checkpoint_of_an_interrupted_run_is_not_restarted(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    real = _interrupt_the_second_chunk(monkeypatch)
     assert cli.main(["run", *TINY]) == 130
     err = capsys.readouterr().err
     assert "--resume" in _one_error_line(err)
@@ -134,17 +140,7 @@ def test_default_checkpoint_of_a_run_with_out_is_next_to_out_not_in_the_working_
     work.mkdir()
     outdir.mkdir()
     monkeypatch.chdir(work)
-    real = D.run_kernel
-    calls = {"n": 0}
-
-    def flaky(*a, **k):
-        calls["n"] += 1
-        if calls["n"] == 2:
-            raise KeyboardInterrupt
-        return real(*a, **k)
-
-    monkeypatch.setattr(D, "run_kernel", flaky)
-    monkeypatch.setattr(D, "CHUNK_SECONDS", 0.001)
+    real = _interrupt_the_second_chunk(monkeypatch)
     out = str(outdir / "r.npz")
     assert cli.main(["run", *TINY, "--out", "../results/r.npz"]) == 130
     capsys.readouterr()
