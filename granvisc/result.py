@@ -65,9 +65,10 @@ class Result:
     #: approximation (46); with ``sonine="auto"`` the order chosen per point.  None for
     #: :func:`homogeneous_state` (no viscosity).
     sonine: np.ndarray | None = None
-    #: Estimated relative truncation error of eta* [-], :math:`|\eta^*_N-\eta^*_{N-1}|/|\eta^*_N|` at
-    #: the order N used (of eta_k* for :func:`kinetic_viscosity`); NaN where there is no physical
-    #: solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs the N = 2
+    #: Estimated relative truncation error of eta* [-] (of eta_k* for :func:`kinetic_viscosity`): at a
+    #: fixed order N the change :math:`|\eta^*_N-\eta^*_{N-1}|/|\eta^*_N|`; with ``sonine="auto"`` the
+    #: larger of the last two such changes, the two the stop is judged on
+    #: (:func:`granvisc._sonine_kernel.converged`); NaN where there is no physical solution.  **None** at a fixed ``sonine=1`` (the default): the estimate needs the N = 2
     #: solve, so it is computed only on request (``sonine >= 2`` or ``"auto"``).
     truncation_error: np.ndarray | None = None
 
