@@ -379,6 +379,28 @@ def _checkpoint_path(args, kwargs, mix):
     return _sim.default_checkpoint_path(params)
 
 
+def _same_run(path, mix, kwargs, theory: bool) -> bool:
+    """True if ``path`` is the output of this same run (the one rule of runkit.outputs: a rerun may replace its
+    own output): an ``esmc run`` .npz whose run record (``params``: mixture, seed, sizes, ...) and theory column
+    are those this run will write.  Anything else, or a file that cannot be read as one, is not."""
+    import numpy as np
+
+    from . import api as _sim
+    from .result import jsonable
+
+    plan_kw = {k: kwargs[k] for k in ("particles", "replicas", "seed", "shear", "duration", "burn_in", "h",
+                                      "estimator", "measure", "max_steps")}
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            stored = json.loads(str(z["summary"]))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # simulate issues them, once
+            _, params, _, _ = _sim.plan(mix, thermostat=True, **plan_kw)
+    except Exception:  # noqa: BLE001 - not an esmc run's output (or unreadable): not this run's
+        return False
+    return stored.get("params") == jsonable(params) and (stored.get("theory") is not None) == theory
+
+
 def run(args) -> int:
     from . import api as _sim
     from . import checkpoint as _ckpt
@@ -426,8 +448,10 @@ def run(args) -> int:
                 f"checkpoint {ckpt} exists (an earlier run of these parameters was interrupted): pass --resume to "
                 "continue it, or --overwrite to start afresh and replace it"
             )
-        if args.out is not None and os.path.exists(args.out) and not args.overwrite and not (args.resume and have_ckpt):
-            raise OutputError(f"--out {args.out} exists: pass --overwrite to replace it (or choose another file)")
+        if (args.out is not None and os.path.exists(args.out) and not args.overwrite and not (args.resume and have_ckpt)
+                and not _same_run(args.out, mix, kwargs, not args.no_theory)):
+            raise OutputError(f"--out {args.out} exists and is not this run's output: pass --overwrite to replace it "
+                              "(or choose another file)")
         return _run_locked(args, mix, kwargs, ckpt, threads, progress)
     finally:
         for lock in reversed(locks):

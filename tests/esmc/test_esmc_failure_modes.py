@@ -85,6 +85,24 @@ def test_existing_out_is_not_overwritten_without_overwrite(tmp_path, capsys):
         assert json.loads(str(z["summary"]))["eta"] == json.loads(capsys.readouterr().out)["eta"]
 
 
+def test_a_rerun_replaces_its_own_output_and_no_other_run_does(tmp_path, capsys):
+    """The one rule of every output (runkit.outputs): a rerun of the same run may replace its own --out; a run with
+    other parameters (another seed), or with the theory column where the file has none, is refused."""
+    out = tmp_path / "r.npz"
+    assert cli.main(["run", *TINY, "--out", str(out)]) == 0
+    assert cli.main(["run", *TINY, "--out", str(out)]) == 0  # the same run: its own output, replaced
+    first = out.read_bytes()
+    capsys.readouterr()
+    for other in (["--seed", "7"], ["--particles", "300"]):
+        assert cli.main(["run", *TINY, *other, "--out", str(out)]) == 2
+        line = _one_error_line(capsys.readouterr().err)
+        assert "is not this run's output" in line and "--overwrite" in line and str(out) in line
+        assert out.read_bytes() == first
+    with_theory = [a for a in TINY if a != "--no-theory"]
+    assert cli.main(["run", *with_theory, "--out", str(out)]) == 2
+    assert "is not this run's output" in _one_error_line(capsys.readouterr().err)
+
+
 def test_existing_checkpoint_is_not_overwritten_without_resume(tmp_path, capsys):
     """The reported loss: a rerun without --resume restarted over the checkpoint (72,762 steps lost)."""
     ckpt = _checkpoint(tmp_path, "r.ckpt.npz")

@@ -550,9 +550,12 @@ def test_two_runs_on_one_output_leave_one_complete_output(tmp_path):  # 1 case (
     args = [sys.executable, "-m", "esmc", *run, "--out", out]
     results = _run_together(args, 2)
     codes = sorted(rc for rc, _ in results)
-    assert codes == [0, 2], results
-    err = next(e for rc, e in results if rc == 2)
-    assert "being written by another esmc process" in err or "exists: pass --overwrite" in err, err
+    # the second is refused by the lock; or, if the first had finished before it looked, it is a rerun of the same
+    # run, which may replace its own output (runkit.outputs' rule)
+    assert codes in ([0, 2], [0, 0]), results
+    for rc, err in results:
+        if rc == 2:
+            assert "being written by another esmc process" in err, err
     summary, _ = _npz(out)  # one complete output
     assert summary["eta"] is not None
 
