@@ -18,9 +18,9 @@ Examples
     The same from a TOML specification (see ``esmc.sweep``).
 
 Outputs.  Every output (``--out``, the checkpoint, a sweep's table and results folder) is
-checked for writability before anything is simulated.  An existing ``--out`` file or
-checkpoint is never replaced silently: pass ``--resume`` (continue the checkpoint) or
-``--overwrite`` (start afresh and replace).  A second ``esmc`` writing the same output is
+checked for writability before anything is simulated.  An existing ``--out`` file is replaced
+only by a rerun of the same run (its own output: the same run record) or with ``--overwrite``; an
+existing checkpoint only with ``--resume`` (continue it) or ``--overwrite`` (start afresh).  A second ``esmc`` writing the same output is
 refused (``OUT.lock``, released when its holder dies, even by ``kill -9``).
 Limits: a run may plan at most 1e7 steps (``--max-steps``); ``--threads`` from 1 to the cores.
 
@@ -125,8 +125,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="seconds between checkpoints (default %(default)g)")
     o.add_argument("--resume", action="store_true", help="continue from the checkpoint if there is one")
     o.add_argument("--overwrite", action="store_true",
-                   help="replace an existing --out file and start afresh over an existing checkpoint (without it "
-                        "and without --resume, existing files are refused, never overwritten)")
+                   help="replace an existing --out file that is not this run's own output, and start afresh over an "
+                        "existing checkpoint (without it and without --resume, such files are refused, never "
+                        "overwritten)")
     o.add_argument("--keep-checkpoint", action="store_true", help="keep the checkpoint after the run")
     o.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="progress bar on stderr (default: only when stderr is a terminal)")
