@@ -372,12 +372,19 @@ def _checkpoint_path(args, kwargs, mix):
         return args.checkpoint
     if args.out is not None:
         return _sim.default_checkpoint_path(out=args.out)
+    return _sim.default_checkpoint_path(_run_params(mix, kwargs))
+
+
+def _run_params(mix, kwargs) -> dict:
+    """The run record (``params``) that :func:`esmc.simulate` will write for these ``esmc run`` arguments."""
+    from . import api as _sim
+
     plan_kw = {k: kwargs[k] for k in ("particles", "replicas", "seed", "shear", "duration", "burn_in", "h",
                                       "estimator", "measure", "max_steps")}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # simulate issues them, once
         _, params, _, _ = _sim.plan(mix, thermostat=True, **plan_kw)
-    return _sim.default_checkpoint_path(params)
+    return params
 
 
 def _same_run(path, mix, kwargs, theory: bool) -> bool:
@@ -386,20 +393,14 @@ def _same_run(path, mix, kwargs, theory: bool) -> bool:
     are those this run will write.  Anything else, or a file that cannot be read as one, is not."""
     import numpy as np
 
-    from . import api as _sim
     from .result import jsonable
 
-    plan_kw = {k: kwargs[k] for k in ("particles", "replicas", "seed", "shear", "duration", "burn_in", "h",
-                                      "estimator", "measure", "max_steps")}
     try:
         with np.load(path, allow_pickle=False) as z:
             stored = json.loads(str(z["summary"]))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # simulate issues them, once
-            _, params, _, _ = _sim.plan(mix, thermostat=True, **plan_kw)
     except Exception:  # noqa: BLE001 - not an esmc run's output (or unreadable): not this run's
         return False
-    return stored.get("params") == jsonable(params) and (stored.get("theory") is not None) == theory
+    return stored.get("params") == jsonable(_run_params(mix, kwargs)) and (stored.get("theory") is not None) == theory
 
 
 def run(args) -> int:

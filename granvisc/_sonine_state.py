@@ -21,7 +21,7 @@ from ._first_sonine import LEVEL, kernel_result
 from ._generated import sonine_enskog as _E
 from .dimensions import dimension_facts
 from .mixture import Mixture
-from .request import Request, check_state_mixture, make_request, parse_cumulants
+from .request import Request, check_state_mixture, make_request
 from .result import Result
 from .states import SonineState
 
@@ -110,12 +110,6 @@ def _nu_ref(m, d, ref, dim):
 def _density(x, d, phi, dim):
     """Number density n at phi = v_d n sum_i x_i sigma_i^d (v_3 = pi/6, v_2 = pi/4; diameters in their own units)."""
     return phi / (dimension_facts(dim).ball_volume * np.sum(x * d**dim, axis=1))
-
-
-def _order_of(cumulants):
-    """``cumulants`` as the largest Sonine coefficient K kept in f^(0): :func:`granvisc.request.parse_cumulants`
-    (False/0 -> 0, True/1 -> 2, an integer K in [2, KMAX] -> K)."""
-    return parse_cumulants(cumulants)
 
 
 # ------------------------------------------------------------------ stage 4: homogeneous state with a_2..a_K

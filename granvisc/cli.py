@@ -14,7 +14,6 @@ import sys
 
 import numpy as np
 
-from runkit import files as _files
 from runkit import outputs as _outputs
 from runkit import signals as _signals
 

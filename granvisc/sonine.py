@@ -65,7 +65,7 @@ from . import _engine
 from . import _sonine_kernel as SK
 from . import status as _st
 from ._first_sonine import LEVEL, kernel_result
-from ._sonine_state import (KMAX, _collision_weight, _density, _flat, _generated, _nu_ref, _order_of, _state_for,
+from ._sonine_state import (KMAX, _collision_weight, _density, _flat, _nu_ref, _state_for,
                             homogeneous_state_sonine)
 # the rest of the homogeneous state with a_2..a_K, under its names here (granvisc.viscosity and the tests use them)
 from ._sonine_state import QMAX, _kstate_eval, _kstate_root, homogeneous_result  # noqa: F401

@@ -18,10 +18,6 @@ calculation is ``granvisc.sonine``'s.  Layers (imports one way): request -> stat
 
 from __future__ import annotations
 
-import numbers
-
-import numpy as np
-
 from . import cost as _cost
 from . import defaults as _defaults
 from . import request as _request
@@ -153,13 +149,6 @@ def homogeneous_state(mixture: Mixture, cumulants: bool | int = CUMULANTS, *, en
     return kernel_result(mixture, "driven", req.cumulants == 2, _LEVEL["homogeneous"], req.engine, req.on_failure)
 
 
-def _cumulant_order(cumulants) -> bool:
-    """True for an integer ``cumulants`` >= 2 (a_2..a_K: granvisc.sonine); bools, 0 and 1 are the kernel's
-    (kept for granvisc.sweep, which reads it from here)."""
-    return (isinstance(cumulants, numbers.Integral) and not isinstance(cumulants, (bool, np.bool_))
-            and int(cumulants) >= 2)
-
-
 def _calculate(req: _request.Request, level: int) -> Result:
     """The viscosity of a parsed request: the first-Sonine kernel (N = 1 with K = 0 or 2 and no SonineState)
     or the Sonine-order solve (:func:`granvisc.sonine.solve_request`)."""
@@ -172,7 +161,6 @@ def _calculate(req: _request.Request, level: int) -> Result:
 
 def _check_memory(req: _request.Request) -> None:
     """The memory the request needs, from its shape, before anything is allocated (:mod:`granvisc.cost`):
-    a ValueError naming the mixture beyond the memory available."""
+    a ValueError naming the mixture beyond the memory available (``req.mixture`` is a Mixture: make_request)."""
     mix = req.mixture
-    if isinstance(mix, Mixture):
-        _cost.check_viscosity(mix.s, mix.size, sonine=req.sonine, cumulants=req.cumulants_value, what="mixture")
+    _cost.check_viscosity(mix.s, mix.size, sonine=req.sonine, cumulants=req.cumulants_value, what="mixture")
